@@ -26,7 +26,7 @@ SECONDS_PER_DAY = 86400.0
 
 
 def card_messages(stroke: Stroke):
-    """(cards/surface, cards/pump) PolygonStamped messages of one stroke."""
+    """(cards/surface, cards/pump) PolygonStamped messages (CDR bytes) of one stroke."""
     t_end = float(stroke.t[-1])
     return messages.polygon(t_end, stroke.surface_card()), messages.polygon(t_end, stroke.pump_card())
 

@@ -3,6 +3,14 @@
 Every stamped message carries the simulation time of the sample it holds
 (``header.stamp``, seconds since the start or the last reset); ``frame_id``
 stays empty (none of these quantities lives in a TF frame). Units are SI.
+
+The high-rate messages (the JointStates, FluidPressure, Clock, the axial
+force profile and the cards) are built as their CDR bytes
+(:mod:`srs_sim.node.cdr_layout`): ``Publisher.publish`` sends bytes as they
+are and the recorder writes them as they are. Subscribers receive the
+ordinary messages. :func:`decoded` turns such bytes back into a message
+object (for tests and tools). The low-rate ones (stroke summary,
+diagnostics) are message objects.
 """
 
 from __future__ import annotations
@@ -12,12 +20,10 @@ import math
 import numpy as np
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
-from geometry_msgs.msg import Point32, PolygonStamped
-from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import FluidPressure, JointState
-from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 
 from srs_sim.model.steady_state import COLUMN
+
+from .cdr_layout import Layout, stamp_parts
 
 POLISHED_ROD = "polished_rod"
 PLUNGER = "plunger"
@@ -35,54 +41,62 @@ def stamp_seconds(time_msg) -> float:
     return time_msg.sec + time_msg.nanosec * 1e-9
 
 
-def joint_state(name: str, t: float, position: float, velocity: float, effort: float) -> JointState:
-    msg = JointState()
-    msg.header.stamp = stamp(t)
-    msg.name = [name]
-    msg.position = [float(position)]
-    msg.velocity = [float(velocity)]
-    msg.effort = [float(effort)]
-    return msg
+_joint_layouts: dict = {}
 
 
-def polished_rod_state(row: np.ndarray) -> JointState:
+def _joint_layout(names: tuple, with_motion: bool) -> Layout:
+    """sensor_msgs/JointState of fixed joint names: positions, and velocities and efforts if ``with_motion``."""
+    key = (names, with_motion)
+    if key not in _joint_layouts:
+        layout = Layout().header().strings(names).values("d", len(names))
+        count = len(names) if with_motion else 0
+        _joint_layouts[key] = layout.values("d", count).values("d", count).build()
+    return _joint_layouts[key]
+
+
+def joint_state(name: str, t: float, position: float, velocity: float, effort: float) -> bytes:
+    """sensor_msgs/JointState (CDR) of one joint: position, velocity, effort."""
+    return _joint_layout((name,), True).pack(*stamp_parts(t), position, velocity, effort)
+
+
+def polished_rod_state(row: np.ndarray) -> bytes:
     """polished_rod/state of one sample row (SAMPLE_FIELDS): position, velocity, load."""
-    return joint_state(POLISHED_ROD, row[COLUMN["t"]], row[COLUMN["polished_rod_position"]],
-                       row[COLUMN["polished_rod_velocity"]], row[COLUMN["polished_rod_load"]])
+    r = row.tolist()  # Python floats: packed several times faster than numpy scalars
+    return joint_state(POLISHED_ROD, r[COLUMN["t"]], r[COLUMN["polished_rod_position"]],
+                       r[COLUMN["polished_rod_velocity"]], r[COLUMN["polished_rod_load"]])
 
 
-def plunger_state(row: np.ndarray) -> JointState:
+def plunger_state(row: np.ndarray) -> bytes:
     """plunger/state of one sample row: plunger position, velocity, plunger load."""
-    return joint_state(PLUNGER, row[COLUMN["t"]], row[COLUMN["plunger_position"]],
-                       row[COLUMN["plunger_velocity"]], row[COLUMN["plunger_load"]])
+    r = row.tolist()
+    return joint_state(PLUNGER, r[COLUMN["t"]], r[COLUMN["plunger_position"]],
+                       r[COLUMN["plunger_velocity"]], r[COLUMN["plunger_load"]])
 
 
-def valves(row: np.ndarray) -> JointState:
+def valves(row: np.ndarray) -> bytes:
     """pump/valves: position 1.0 open, 0.0 closed, for the standing and the traveling valve."""
-    msg = JointState()
-    msg.header.stamp = stamp(row[COLUMN["t"]])
-    msg.name = list(VALVES)
-    msg.position = [float(row[COLUMN["standing_valve_open"]]), float(row[COLUMN["traveling_valve_open"]])]
-    return msg
+    r = row.tolist()
+    return _joint_layout(VALVES, False).pack(*stamp_parts(r[COLUMN["t"]]), r[COLUMN["standing_valve_open"]],
+                                             r[COLUMN["traveling_valve_open"]])
 
 
-def fluid_pressure(t: float, pressure: float) -> FluidPressure:
-    """sensor_msgs/FluidPressure in Pa; variance 0 (a model value is exact)."""
-    msg = FluidPressure()
-    msg.header.stamp = stamp(t)
-    msg.fluid_pressure = float(pressure)
-    msg.variance = 0.0
-    return msg
+_FLUID_PRESSURE = Layout().header().value("d").constant("d", 0.0).build()  # variance 0: a model value is exact
 
 
-def axial_force_profile(forces: np.ndarray) -> Float64MultiArray:
-    """rod_string/axial_force: one value per node, top to bottom, ``dim[0].label = "node"``."""
-    msg = Float64MultiArray()
-    n = int(forces.size)
-    msg.layout.dim = [MultiArrayDimension(label="node", size=n, stride=n)]
-    msg.layout.data_offset = 0
-    msg.data = forces.astype(float).tolist()
-    return msg
+def fluid_pressure(t: float, pressure: float) -> bytes:
+    """sensor_msgs/FluidPressure (CDR) in Pa; variance 0 (a model value is exact)."""
+    return _FLUID_PRESSURE.pack(*stamp_parts(t), pressure)
+
+
+_FORCE_PROFILE = (Layout().constant("I", 1).string("node").value("I").value("I")  # layout.dim[0]: size, stride
+                  .constant("I", 0).sequence_head().build())  # data_offset 0; data: the caller's tail
+
+
+def axial_force_profile(forces: np.ndarray) -> bytes:
+    """rod_string/axial_force (CDR): one value per node, top to bottom, ``dim[0].label = "node"``."""
+    data = np.ascontiguousarray(forces, dtype="<f8")
+    n = int(data.size)
+    return _FORCE_PROFILE.pack(n, n, n) + _FORCE_PROFILE.padding_for(8, n) + data.tobytes()
 
 
 def node_forces(element_forces: np.ndarray, element_length: np.ndarray) -> np.ndarray:
@@ -103,16 +117,32 @@ def node_forces(element_forces: np.ndarray, element_length: np.ndarray) -> np.nd
     return out
 
 
-def clock(t: float) -> Clock:
-    return Clock(clock=stamp(t))
+_CLOCK = Layout().stamp().build()
 
 
-def polygon(t: float, points: np.ndarray) -> PolygonStamped:
-    """geometry_msgs/PolygonStamped of (samples, 2) points: x = position (m), y = load (N)."""
-    msg = PolygonStamped()
-    msg.header.stamp = stamp(t)
-    msg.polygon.points = [Point32(x=float(x), y=float(y), z=0.0) for x, y in points]
-    return msg
+def clock(t: float) -> bytes:
+    """rosgraph_msgs/Clock (CDR) of a simulation time."""
+    return _CLOCK.pack(*stamp_parts(t))
+
+
+_POLYGON = Layout().header().sequence_head().build()  # polygon.points: the caller's tail of Point32
+
+
+def polygon(t: float, points: np.ndarray) -> bytes:
+    """geometry_msgs/PolygonStamped (CDR) of (samples, 2) points: x = position (m), y = load (N), z = 0.
+
+    Point32 holds float32: positions to ~0.1 um, loads to ~0.01 N at 80 kN.
+    """
+    xy = np.asarray(points, dtype=float)
+    xyz = np.zeros((xy.shape[0], 3), dtype="<f4")
+    xyz[:, :2] = xy
+    return _POLYGON.pack(*stamp_parts(t), xy.shape[0]) + xyz.tobytes()
+
+
+def decoded(data: bytes, msg_type):
+    """The message object of CDR bytes from these builders (``rclpy.serialization``)."""
+    from rclpy.serialization import deserialize_message
+    return deserialize_message(data, msg_type)
 
 
 def key_values(values: dict) -> list[KeyValue]:

@@ -3,10 +3,10 @@
 No ROS graph and no ``rclpy.init``: the messages are built with the node's
 builders (:mod:`srs_sim.node.messages`, :mod:`srs_sim.node.cards`, and
 :class:`srs_sim.node.unit_topics.UnitTopics` for ``drive.mode: unit``),
-serialized with ``rclpy.serialization`` (:func:`srs_sim.bag.cdr.serialize`)
-and written synchronously through :class:`srs_sim.bag.BagWriter`, with the
-topics and QoS of :mod:`srs_sim.node.topics`. What is published when
-follows the node (``WellNode._publish_outputs``): samples at
+most as CDR bytes, the rest serialized with ``rclpy.serialization``
+(:func:`srs_sim.bag.cdr.serialize`), and written synchronously through
+:class:`srs_sim.bag.BagWriter`, with the topics and QoS of
+:mod:`srs_sim.node.topics`. What is published when follows the node (``WellNode._publish_outputs``): samples at
 ``publish_rate`` Hz of sim time, valves also on every change, the 10 Hz
 profiles, a card pair and a summary per stroke, ``/clock`` when the node
 would publish it. Differences: no received topics (no commands),
@@ -227,7 +227,7 @@ class OfflineRecorder:
         self._pending.clear()
         for t, topic, msg in pending:
             if topic in self._recorded:
-                self.writer.write(topic, serialize(msg), nanoseconds(t))
+                self.writer.write(topic, msg if isinstance(msg, bytes) else serialize(msg), nanoseconds(t))
 
     def close(self) -> dict:
         """Write what is left, finish the bag (summary, metadata.yaml); return its information."""

@@ -2,9 +2,11 @@
 
 Each recording is a new bag folder ``<record.path>/<well.name>_<UTC start
 time YYYYmmddTHHMMSSZ>/`` (``_2``, ``_3``, ... if that exists already)
-written by :class:`srs_sim.bag.BagRecorder`: the node's publish hook and the
-subscription callbacks only queue the message objects; a background thread
-serializes and writes, so the step loop never waits for the disk. A full
+written by :class:`srs_sim.bag.BagRecorder`: the node's publish hook queues
+the CDR bytes the node publishes (most of its messages are built as bytes;
+the rest are serialized once, for DDS and the bag), the subscription
+callbacks queue the received message objects, and a background thread
+writes, so the step loop never waits for the disk. A full
 disk or an unwritable path puts the recorder in state ``error`` (logged
 once, shown on /diagnostics); the simulation goes on.
 
@@ -164,7 +166,9 @@ class NodeRecording:
             now = nanoseconds(node.sim.t)
             for publisher, (msg, t) in self._latched.items():
                 name = self._topics.get(publisher)
-                if name is not None:
+                if name is not None and isinstance(msg, bytes):
+                    recorder.record_serialized(name, msg, now, nanoseconds(t))
+                elif name is not None:
                     recorder.record(name, msg, now, nanoseconds(t))
         except BagError as exc:  # a type without installed definition: a bug, say so and stop
             self._retire()
@@ -229,12 +233,12 @@ class NodeRecording:
         return name
 
     def on_publish(self, publisher, msg, t: float) -> bytes | None:
-        """The node's publish hook: queue ``msg`` (never blocks).
+        """The node's publish hook: queue ``msg`` (a message object or its CDR bytes; never blocks).
 
-        Returns the CDR bytes of a recorded message, for the node to publish
-        as they are: serialized once, for the bag and for DDS (publishing
-        bytes skips the conversion ``publish(msg)`` would do), so recording
-        costs the loop little more than the queueing; None if not recorded.
+        Bytes (the high-rate messages, built as CDR by
+        :mod:`srs_sim.node.messages`) are queued as they are. A message
+        object is serialized here, once, and its bytes returned for the node
+        to publish as they are (for the bag and for DDS); None otherwise.
         """
         latched = self._latched_kind.get(publisher)
         if latched is None:
@@ -255,6 +259,9 @@ class NodeRecording:
         if name is _UNSEEN:  # a publisher created after the start (/clock)
             name = self._declare(publisher, self.selected(self._bag_params.topics))
         if name is None or recorder.state != "recording":
+            return None
+        if isinstance(msg, bytes):
+            recorder.record_serialized(name, msg, nanoseconds(t))
             return None
         data = serialize(msg)
         recorder.record_serialized(name, data, nanoseconds(t))
