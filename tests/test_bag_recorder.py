@@ -74,7 +74,7 @@ class DiskFullAfter:
 
     def __call__(self, folder, **options):
         self.writer = BagWriter(folder, **options)
-        sink = self.writer._file._sink
+        sink = self.writer._file._file._sink  # McapFileWriter -> McapFile -> its file sink
         real_write = sink.write
 
         def write(data):

@@ -12,15 +12,11 @@ summary at close.  metadata.yaml is written last, as rosbag2 does.
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
-
-from mcap.data_stream import RecordBuilder
-from mcap.records import Channel, Schema
-from mcap.writer import CompressionType, IndexType, Writer
 
 from .. import __version__ as _srs_sim_version
 from .errors import BagError
+from .mcap_file import COMPRESSIONS, McapFile
 from .message_definitions import normalize_type_name, schema_for, type_hash as _type_hash
 from .message_definitions import type_name_of
 from .metadata import (FileInfo, ROS_DISTRO, TopicInfo, build_metadata, serialized_metadata,
@@ -30,49 +26,12 @@ from .qos_yaml import offered_qos_profiles_yaml, qos_profiles_to_list
 # Small enough that a killed writer loses little (everything before the
 # last complete chunk survives), large enough for zstd to compress well.
 DEFAULT_CHUNK_SIZE = 256 * 1024
-_COMPRESSION = {'zstd': CompressionType.ZSTD, 'lz4': CompressionType.LZ4,
-                'none': CompressionType.NONE, '': CompressionType.NONE}
 _LIBRARY = f'srs_sim.bag {_srs_sim_version}'
 _MAX_TIME = 2**64 - 1
 
 
-class _UnbufferedSink:
-    """File sink that hands every record to the OS at once.
-
-    The mcap Writer wraps a raw file in a BufferedWriter; a completed chunk
-    could then sit in process memory when the process is killed.  Writing
-    through means a SIGKILL loses only the chunk still being built.
-    """
-
-    def __init__(self, path: Path):
-        self._file = open(path, 'xb', buffering=0)
-        self._position = 0
-
-    def write(self, data) -> int:
-        view = memoryview(data)
-        while view:
-            written = self._file.write(view)
-            if written is None:  # non-blocking file without room; not expected for files
-                raise OSError('write would block')
-            view = view[written:]
-            self._position += written
-        return len(data)
-
-    def tell(self) -> int:
-        return self._position
-
-    def flush(self) -> None:
-        """Nothing is buffered here; see :meth:`sync` for durability."""
-
-    def sync(self) -> None:
-        os.fsync(self._file.fileno())
-
-    def close(self) -> None:
-        self._file.close()
-
-
 class McapFileWriter:
-    """One ``ros2``-profile MCAP file: schemas, channels, messages, metadata records.
+    """One ``ros2``-profile MCAP file (:class:`srs_sim.bag.mcap_file.McapFile`): one schema per type name.
 
     Parameters
     ----------
@@ -85,103 +44,66 @@ class McapFileWriter:
     """
 
     def __init__(self, path, *, chunk_size: int = DEFAULT_CHUNK_SIZE, compression: str = 'zstd'):
-        if compression not in _COMPRESSION:
+        if compression not in COMPRESSIONS:
             raise BagError(f"unknown compression '{compression}' (zstd, lz4 or none)")
         self.path = Path(path)
-        self._sink = _UnbufferedSink(self.path)
-        try:
-            self._writer = Writer(self._sink, chunk_size=int(chunk_size),
-                                  compression=_COMPRESSION[compression],
-                                  index_types=IndexType.ALL, repeat_channels=True,
-                                  repeat_schemas=True, use_chunking=True)
-            self._writer.start(profile='ros2', library=_LIBRARY)
-        except BaseException:
-            self._sink.close()
-            raise
+        self._file = McapFile(self.path, profile='ros2', library=_LIBRARY, chunk_size=chunk_size,
+                              compression=compression)
         self._schema_ids: dict[str, int] = {}
-        self.message_count = 0
-        self.start_time: int | None = None
-        self.end_time: int | None = None
         self._finished = False
+        self.write_message = self._file.write_message  # the hot path: no wrapper call
 
-    def _write_outside_chunk(self, record) -> None:
-        # Schemas and channels also go into the data section at once, not only
-        # into the chunk being built: a topic without messages, or one added
-        # after the last complete chunk of a killed writer, stays resolvable by
-        # a stream reader and by repair.  Duplicate identical records are legal MCAP.
-        builder = RecordBuilder()
-        record.write(builder)
-        self._sink.write(builder.end())
+    @property
+    def message_count(self) -> int:
+        return self._file.message_count
 
     def add_schema(self, name: str, encoding: str, data: bytes) -> int:
         """Register a schema once per name; return its id."""
-        if name in self._schema_ids:
-            return self._schema_ids[name]
-        schema_id = self._writer.register_schema(name=name, encoding=encoding, data=data)
-        self._write_outside_chunk(Schema(id=schema_id, name=name, encoding=encoding, data=data))
-        self._schema_ids[name] = schema_id
-        return schema_id
+        if name not in self._schema_ids:
+            self._schema_ids[name] = self._file.add_schema(name, encoding, data)
+        return self._schema_ids[name]
 
     def add_channel(self, topic: str, schema_id: int, message_encoding: str,
                     metadata: dict) -> int:
         """Register a channel; return its id."""
-        channel_id = self._writer.register_channel(
-            topic=topic, message_encoding=message_encoding, schema_id=schema_id,
-            metadata=dict(metadata))
-        self._write_outside_chunk(Channel(id=channel_id, topic=topic,
-                                          message_encoding=message_encoding,
-                                          metadata=dict(metadata), schema_id=schema_id))
-        return channel_id
-
-    def write_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int,
-                      sequence: int = 0) -> None:
-        """Add one message to the current chunk."""
-        self._writer.add_message(channel_id=channel_id, log_time=log_time, data=data,
-                                 publish_time=publish_time, sequence=sequence)
-        self.message_count += 1
-        self.start_time = log_time if self.start_time is None else min(self.start_time, log_time)
-        self.end_time = log_time if self.end_time is None else max(self.end_time, log_time)
+        return self._file.add_channel(topic, schema_id, message_encoding, metadata)
 
     def write_metadata(self, name: str, data: dict) -> None:
         """Write a metadata record (outside chunks, indexed in the summary)."""
-        self._writer.add_metadata(name, data)
+        self._file.write_metadata(name, data)
 
     def write_rosbag2_record(self, info: dict) -> None:
         """Write the ``rosbag2`` metadata record (``serialized_metadata``) for bag info."""
-        self._writer.add_metadata('rosbag2', {'serialized_metadata': serialized_metadata(info)})
+        self._file.write_metadata('rosbag2', {'serialized_metadata': serialized_metadata(info)})
 
     def write_attachment(self, attachment) -> None:
         """Copy an ``mcap.records.Attachment`` (used by repair)."""
-        self._writer.add_attachment(attachment.create_time, attachment.log_time,
+        self._file.write_attachment(attachment.create_time, attachment.log_time,
                                     attachment.name, attachment.media_type, attachment.data)
 
     def flush(self) -> None:
         """Close the chunk in progress and hand it to the OS."""
-        self._writer.flush()
+        self._file.flush()
 
     def finish(self) -> None:
         """Write the last chunk, summary and footer; fsync and close the file."""
         if self._finished:
             return
         self._finished = True
-        try:
-            self._writer.finish()
-            self._sink.sync()
-        finally:
-            self._sink.close()
+        self._file.finish()
 
     def abandon(self) -> None:
         """Close the file descriptor without writing anything more."""
         self._finished = True
-        self._sink.close()
+        self._file.abandon()
 
     def file_info(self) -> FileInfo:
         """Return the ``files`` entry for metadata.yaml."""
-        if not self.message_count:
+        f = self._file
+        if not f.message_count:
             return FileInfo(path=self.path.name)
-        return FileInfo(path=self.path.name, starting_time=self.start_time,
-                        duration=self.end_time - self.start_time,
-                        message_count=self.message_count)
+        return FileInfo(path=self.path.name, starting_time=f.start_time,
+                        duration=f.end_time - f.start_time, message_count=f.message_count)
 
 
 def _check_time(value, what: str) -> int:
@@ -231,7 +153,7 @@ class BagWriter:
         if custom_data and not all(isinstance(k, str) and isinstance(v, str)
                                    for k, v in custom_data.items()):
             raise BagError('custom_data must map str to str')
-        if compression not in _COMPRESSION:
+        if compression not in COMPRESSIONS:
             raise BagError(f"unknown compression '{compression}' (zstd, lz4 or none)")
         self.custom_data = dict(custom_data or {})
         self.ros_distro = ros_distro
@@ -261,10 +183,14 @@ class BagWriter:
         try:
             return action()
         except OSError as exc:
-            # The MCAP stream may end in a partial record now; refuse more
-            # writes so that repair finds every complete chunk intact.
-            self._broken = f'{type(exc).__name__}: {exc}'
+            self._broke(exc)
             raise
+
+    def _broke(self, exc: OSError) -> None:
+        # The MCAP stream may end in a partial record now; refuse more
+        # writes so that repair finds every complete chunk intact.
+        self._broken = f'{type(exc).__name__}: {exc}'
+
 
     @property
     def topics(self) -> dict[str, TopicInfo]:
@@ -341,11 +267,21 @@ class BagWriter:
         channel_id = self._channel_ids.get(topic)
         if channel_id is None:
             raise BagError(f"{self.path}: unknown topic '{topic}'; call add_topic first")
-        log_time = _check_time(log_time_ns, 'log_time')
-        publish_time = log_time if publish_time_ns is None else _check_time(
-            publish_time_ns, 'publish_time')
-        self._guard(lambda: self._file.write_message(channel_id, log_time, bytes(data),
-                                                     publish_time, sequence))
+        log_time = log_time_ns if type(log_time_ns) is int and 0 <= log_time_ns <= _MAX_TIME \
+            else _check_time(log_time_ns, 'log_time')
+        if publish_time_ns is None:
+            publish_time = log_time
+        else:
+            publish_time = _check_time(publish_time_ns, 'publish_time')
+        if type(data) is not bytes:
+            data = bytes(data)
+        if self.closed or self._broken:
+            self._guard(None)  # raises the reason
+        try:
+            self._file.write_message(channel_id, log_time, data, publish_time, sequence)
+        except OSError as exc:
+            self._broke(exc)
+            raise
         self._topics[topic].message_count += 1
 
     def flush(self) -> None:
