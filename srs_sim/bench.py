@@ -14,7 +14,7 @@ from .model.parameters import WellParameters
 from .model.simulation import Simulation
 
 
-def _pin_to_one_core() -> None:
+def pin_to_one_core() -> None:
     """Run on one core, as the benchmark promises (where the OS allows it)."""
     try:
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
@@ -48,7 +48,7 @@ def measure(params: WellParameters, seconds: float) -> dict:
 
 def run_model_bench(params: WellParameters, seconds: float = 20.0) -> dict:
     """The JSON object of ``srs-sim bench --json``."""
-    _pin_to_one_core()
+    pin_to_one_core()
     result = {}
     for side, enabled in (("on", True), ("off", False)):
         m = measure(params.with_values({"absorber.enabled": enabled}), seconds)

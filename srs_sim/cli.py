@@ -133,14 +133,17 @@ def cmd_simulate(args) -> int:
 
 
 def cmd_bench(args) -> int:
+    if args.seconds is not None and not args.seconds > 0:
+        raise UsageError(f"--seconds {args.seconds}: allowed is a number of seconds > 0")
+    if args.record and not args.node:
+        raise UsageError("--record measures the node recording: use it with --node")
     if args.node:
-        from .node.bench import bench_node, format_recording
-        result = bench_node(_parameters(args), seconds=args.seconds, record=args.record)
-        text = _format_node_bench(result) + ("\n" + format_recording(result) if args.record else "")
-        print(json.dumps(result) if args.json else text)
+        from .node.bench import bench_node, format_node_bench
+        result = bench_node(_parameters(args), seconds=args.seconds or 6.0, record=args.record)
+        print(json.dumps(result) if args.json else format_node_bench(result))
         return 0
     from .bench import run_model_bench
-    result = run_model_bench(_parameters(args), seconds=args.seconds)
+    result = run_model_bench(_parameters(args), seconds=args.seconds or 20.0)
     if args.json:
         print(json.dumps(result))
     else:
@@ -150,14 +153,6 @@ def cmd_bench(args) -> int:
                   f"{result[f'sim_seconds_per_cpu_second_absorber_{side}']:6.2f} sim s per CPU s  "
                   f"({result['elements']} elements, one core)")
     return 0
-
-
-def _format_node_bench(result: dict) -> str:
-    rt, flat = result["realtime"], result["flat_out"]
-    return (f"node, real_time_factor 1: CPU {rt['cpu_percent']:.1f} % of one core, achieved real-time factor "
-            f"{rt['achieved_real_time_factor']:.3f}, late steps {rt['late_steps']}\n"
-            f"node, real_time_factor 0: achieved real-time factor {flat['achieved_real_time_factor']:.2f}, "
-            f"{flat['achieved_real_time_factor'] / max(flat['cpu_percent'], 1e-9) * 100.0:.2f} sim s per CPU s")
 
 
 def cmd_sweep(args) -> int:
@@ -228,8 +223,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("bench", help="real-time factor and cost per step of the model")
     params_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--seconds", type=float, default=20.0,
-                   help="simulated seconds per measurement (wall seconds with --node)")
+    p.add_argument("--seconds", type=float, default=None,
+                   help="simulated seconds per measurement (default 20); with --node, wall seconds at "
+                        "real_time_factor 1 (default 6; the flat-out windows are one stroke each)")
     p.add_argument("--node", action="store_true", help="benchmark the ROS node instead of the offline model")
     p.add_argument("--record", action="store_true", help="with --node: also run flat out while recording every topic")
     p.set_defaults(func=cmd_bench)
