@@ -27,6 +27,7 @@ test: venv
 
 bench: venv
 	$(VENV)/bin/srs-sim bench
+	$(VENV)/bin/srs-sim bench --node --record
 
 clean:
 	rm -rf $(VENV) build install log *.egg-info

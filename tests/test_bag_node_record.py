@@ -207,7 +207,7 @@ def test_disk_full_mid_recording_is_reported_and_the_simulation_goes_on(tmp_path
         diagnostics = h.subscribe(DiagnosticArray, "/diagnostics")
         well = h.add_short_well({"real_time_factor": 20.0, "record.path": str(tmp_path), "record.enabled": True})
         assert h.spin_until(lambda: well.recording.recording, 10.0)
-        sink = well.recording.recorder._writer._file._sink
+        sink = well.recording.recorder._writer._file._file._sink  # BagWriter -> McapFileWriter -> McapFile -> sink
 
         def full(data):
             raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
