@@ -78,8 +78,18 @@ def test_bench_node_reports_cpu_at_wall_clock_pace_and_the_flat_out_factor():
     from srs_sim.node import bench_node
     from srs_sim.node.testing import offline_parameters
 
-    result = bench_node(offline_parameters(), seconds=0.5, domain_id=DOMAIN + 1)
+    params = offline_parameters()
+    result = bench_node(params, seconds=0.5, domain_id=DOMAIN + 1, record=True, rounds=2)
     assert result["nodes"] == 51 and result["time_step"] > 0.0
     assert 0.0 < result["realtime"]["cpu_percent"] < 200.0
     assert 0.5 < result["realtime"]["achieved_real_time_factor"] < 1.5
-    assert result["flat_out"]["achieved_real_time_factor"] > 0.0
+    assert result["window_sim_seconds"] == pytest.approx(60.0 / params.drive.spm)
+    for kind in ("flat_out", "offline", "flat_out_recording"):
+        low, high = result["spread"][kind]
+        assert 0.0 < low <= high == result[kind]["achieved_real_time_factor"]
+    assert result["node_to_offline"] == pytest.approx(
+        result["flat_out"]["achieved_real_time_factor"] / result["offline"]["achieved_real_time_factor"])
+    recording = result["flat_out_recording"]
+    assert recording["recorder_state"] == "recording" and recording["bag_bytes"] > 0
+    # The best recording window covers one stroke: its samples at publish_rate on 4 topics at least.
+    assert recording["recorded_messages"] >= 4 * params.publish_rate * result["window_sim_seconds"]
