@@ -1,40 +1,31 @@
 """``srs-sim simulate --bag``: the bag the node would record, written from an offline Simulation.
 
-No ROS graph and no ``rclpy.init``: the messages are built with the node's
-builders (:mod:`srs_sim.node.messages`, :mod:`srs_sim.node.cards`, and
-:class:`srs_sim.node.unit_topics.UnitTopics` for ``drive.mode: unit``),
-most as CDR bytes, the rest serialized with ``rclpy.serialization``
-(:func:`srs_sim.bag.cdr.serialize`), and written synchronously through
-:class:`srs_sim.bag.BagWriter`, with the topics and QoS of
-:mod:`srs_sim.node.topics`. What is published when follows the node (``WellNode._publish_outputs``): samples at
-``publish_rate`` Hz of sim time, valves also on every change, the 10 Hz
-profiles, a card pair and a summary per stroke, ``/clock`` when the node
-would publish it. Differences: no received topics (no commands),
-``/diagnostics`` at 1 Hz of *sim* time with the offline run's values, the
-namespace is ``/``.
+No ROS graph and no ``rclpy.init``: what is published when comes from the
+node's own schedule (:class:`srs_sim.node.well_outputs.WellOutputs`, and
+:class:`srs_sim.node.unit_topics.UnitTopics` for ``drive.mode: unit``), most
+messages as CDR bytes, the rest serialized with ``rclpy.serialization``
+(:func:`srs_sim.bag.cdr.serialize`), written synchronously through
+:class:`srs_sim.bag.BagWriter` with the topics and QoS of
+:mod:`srs_sim.node.topics`. Differences from the node's bag: no received
+topics (no commands), ``/diagnostics`` at 1 Hz of *sim* time with the
+offline run's values, the namespace is ``/``, and ``/clock`` as the
+parameters say (the node's real-time factor could change during a run).
 """
 
 from __future__ import annotations
 
-import math
 import time
-
-import numpy as np
 
 from srs_sim import __version__
 from srs_sim.bag import BagError, BagWriter
 from srs_sim.bag.cdr import serialize
-from srs_sim.model.simulation import RAW_FIELDS
-from srs_sim.model.steady_state import COLUMN
-
-from . import cards, diagnostics, messages, topics
+from . import diagnostics, topics
 from .pacing import SimTimeSchedule
 from .recording import nanoseconds
+from .well_outputs import WellOutputs
 
-PROFILE_RATE = 10.0  # Hz of sim time, as the node (well_node.PROFILE_RATE)
 DIAGNOSTICS_RATE = 1.0  # Hz of sim time
 NODE_NAME = "/srs_sim"
-_VALVE_COLUMNS = [COLUMN["standing_valve_open"], COLUMN["traveling_valve_open"]]
 
 
 def selected_topics(names, params) -> set[str] | None:
@@ -117,98 +108,43 @@ class OfflineRecorder:
                 self.writer.add_topic(name, topic.type, topic.qos)
                 self._recorded.add(name)
         self._pending: list = []  # (sim time, topic, message) not yet written
-        self._blocks: list = []
-        self._samples = SimTimeSchedule(params.publish_rate, sim.t)
-        self._profiles = SimTimeSchedule(PROFILE_RATE, sim.t)
         self._diagnostics = SimTimeSchedule(DIAGNOSTICS_RATE, sim.t)
-        self._strokes = sim.trackers[0].count
         self._wall0, self._t0 = time.monotonic(), sim.t
         self.unit = None
         if params.drive.mode == "unit":
             from .unit_topics import UnitTopics
             self.unit = UnitTopics(_NodeShim(self._pending), params.publish_rate)
             self.unit.reset(sim)
-        first = sim.latest_sample()[0]
-        self._last_valves = first[_VALVE_COLUMNS].copy()
-        self._capture_profile()
-        self._add_samples(first[None, :], np.array([0]), np.array([0]))
+        self.outputs = WellOutputs(sim, params, self._emit, clock_on=lambda: self._clock,
+                                   summary_name=f"{NODE_NAME}: stroke",
+                                   stroke_extras=self.unit.stroke_values if self.unit is not None else None)
         self._write()
         self._own_step = "step" in sim.__dict__  # already wrapped by someone else
         self._step = sim.step
         sim.step = self._stepped
-        sim.listeners.append(self._blocks.append)
         self.closed = False
+
+    def _emit(self, name: str, payload, t: float) -> None:
+        self._pending.append((t, topics.resolved(name), payload))
 
     def _stepped(self):
         row = self._step()
-        if self._profiles.due(self.sim.t):
-            self._capture_profile()
+        self.outputs.after_step()
         if self.unit is not None:
             self.unit.after_step()
-        if self._blocks:  # published once the step is complete, as the node does at the end of a tick
+        if self.outputs.pending:  # published once the step is complete, as the node does at the end of a tick
             self._publish_blocks()
         return row
 
-    def _capture_profile(self) -> None:
-        sim = self.sim
-        t = float(sim.t)
-        forces = messages.node_forces(sim.dynamics.axial_force(sim.x)[0], sim.dynamics.geometry.element_length)
-        intake = float(sim.latest[0, RAW_FIELDS.index("intake_pressure")])
-        self._pending += [(t, "/rod_string/axial_force", messages.axial_force_profile(forces)),
-                          (t, "/pump/intake_pressure", messages.fluid_pressure(t, intake)),
-                          (t, "/pump/discharge_pressure",
-                           messages.fluid_pressure(t, sim.dynamics.pump.discharge_pressure))]
-
-    def _add_samples(self, rows, picked, valve_rows) -> None:
-        out = self._pending
-        for i in picked:
-            row = rows[i]
-            t = float(row[COLUMN["t"]])
-            out += [(t, "/polished_rod/state", messages.polished_rod_state(row)),
-                    (t, "/plunger/state", messages.plunger_state(row)),
-                    (t, "/pump/pressure", messages.fluid_pressure(t, row[COLUMN["pump_pressure"]]))]
-            if self._clock:
-                out.append((t, "/clock", messages.clock(t)))
-        for i in valve_rows:
-            row = rows[i]
-            out.append((float(row[COLUMN["t"]]), "/pump/valves", messages.valves(row)))
-
     def _publish_blocks(self) -> None:
-        blocks, self._blocks[:] = list(self._blocks), []
-        for block in blocks:
-            rows = block[:, 0, :]
-            times = rows[:, COLUMN["t"]]
-            valves = rows[:, _VALVE_COLUMNS]
-            before = np.vstack((self._last_valves, valves[:-1]))
-            changed = np.nonzero(np.any(valves != before, axis=1))[0]
-            self._last_valves = valves[-1].copy()
-            picked = self._samples.select(times)
-            self._add_samples(rows, picked, np.union1d(picked, changed))
-            for i in self._diagnostics.select(times):
-                t = float(times[i])
-                self._pending.append((t, "/diagnostics", self._diagnostics_message(t)))
+        times = self.outputs.publish_samples()
+        for i in self._diagnostics.select(times):
+            t = float(times[i])
+            self._pending.append((t, "/diagnostics", self._diagnostics_message(t)))
         if self.unit is not None:
             self.unit.publish()
-        self._add_strokes()
+        self.outputs.publish_strokes()
         self._write()
-
-    def _add_strokes(self) -> None:
-        tracker = self.sim.trackers[0]
-        new = tracker.count - self._strokes
-        if new <= 0:
-            return
-        self._strokes = tracker.count
-        p = self.params
-        plunger_area = math.pi * p.pump.plunger_diameter ** 2 / 4.0
-        for stroke in tracker.strokes[-new:]:
-            t = float(stroke.t[-1])
-            surface, pump_card = cards.card_messages(stroke)
-            values = cards.stroke_values(stroke, plunger_area, faults=p.active_faults())
-            if self.unit is not None:
-                values.update(self.unit.stroke_values(stroke.number))
-            summary = cards.summary_message(values, t, f"{NODE_NAME}: stroke", p.well.name)
-            self._pending += [(t, "/cards/surface", surface), (t, "/cards/pump", pump_card),
-                              (t, "/stroke/summary", summary)]
 
     def _diagnostics_message(self, t: float):
         sim, p = self.sim, self.params
@@ -239,7 +175,6 @@ class OfflineRecorder:
                 self.sim.step = self._step
             else:
                 del self.sim.step  # back to the class's method
-        if self._blocks.append in self.sim.listeners:
-            self.sim.listeners.remove(self._blocks.append)
+        self.outputs.detach()
         self._publish_blocks()
         return self.writer.close()

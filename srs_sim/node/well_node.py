@@ -6,11 +6,12 @@ whole well (``/diagnostics`` and ``/clock`` stay global).
 
 Time. The model runs fixed steps ``h``; a wall-clock timer (``TICK_PERIOD``)
 runs, each tick, the steps that are due (:mod:`srs_sim.node.pacing`), then
-publishes what those steps produced. Samples are published at
-``publish_rate`` Hz of *sim* time (the first step at or after each multiple
-of ``1/publish_rate``), the 10 Hz topics the same way at 10 Hz, so what is
+publishes what those steps produced, on the schedule of
+:mod:`srs_sim.node.well_outputs` (samples at ``publish_rate`` Hz of *sim*
+time, the 10 Hz topics, a card pair and summary per stroke), so what is
 published does not depend on the real-time factor or on late ticks, and
-equals an offline run of the same parameters at the same sim times.
+equals an offline run of the same parameters at the same sim times
+(``srs-sim simulate --bag`` uses the same schedule).
 Stamps are sim times; ``reset`` sets the sim time back to 0.
 """
 
@@ -24,32 +25,27 @@ import numpy as np
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rcl_interfaces.msg import SetParametersResult
-from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PolygonStamped
-from rosgraph_msgs.msg import Clock as ClockMsg
-from sensor_msgs.msg import FluidPressure, JointState
-from std_msgs.msg import Float64, Float64MultiArray
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64
 from std_srvs.srv import SetBool, Trigger
 
 from srs_sim.model.commanded_motion import CommandedMotion
 from srs_sim.node.process import params_file_arguments, spin_until_signal
 from srs_sim.model.parameters import ParameterError, parameter_specs
-from srs_sim.model.simulation import RAW_FIELDS
 from srs_sim.model.simulation import Simulation
-from srs_sim.model.steady_state import COLUMN
 
-from . import cards, diagnostics, messages, recording
-from .pacing import Pacer, SimTimeSchedule
+from . import diagnostics, messages, recording, topics
+from .pacing import Pacer
 from .ros_parameters import (accept_set, declare_all, is_ros_own, normalized_parameter, validate_set,
                              validated_values)
-from .topics import COMMAND_QOS, EVENT_QOS, LATCHED_QOS, SAMPLE_QOS  # shared with the recorder
+from .topics import COMMAND_QOS, EVENT_QOS  # shared with the recorder
 from .unit_topics import UnitTopics
+from .well_outputs import WellOutputs
 
 TICK_PERIOD = 0.02  # wall seconds between stepping ticks
 TICK_BUDGET = 0.05  # wall seconds a tick may step when catching up, so callbacks keep being served
 FAST_BUDGET = 0.02  # wall seconds a tick steps at real_time_factor 0
 CHECK_EVERY = 16  # steps between two reads of the wall clock
-PROFILE_RATE = 10.0  # Hz of sim time: rod_string/axial_force, pump/intake_pressure, pump/discharge_pressure
 DIAGNOSTICS_PERIOD = 1.0  # wall seconds
 
 
@@ -88,18 +84,10 @@ class WellNode(Node):
         self.add_post_set_parameters_callback(self._accept_parameters)
         self.publish_hooks: list = []  # callables (publisher, message, sim_time) -> None or CDR bytes, before each publish
 
-        self._pub_rod = self.create_publisher(JointState, "polished_rod/state", SAMPLE_QOS)
-        self._pub_plunger = self.create_publisher(JointState, "plunger/state", SAMPLE_QOS)
-        self._pub_pressure = self.create_publisher(FluidPressure, "pump/pressure", SAMPLE_QOS)
-        self._pub_intake = self.create_publisher(FluidPressure, "pump/intake_pressure", EVENT_QOS)
-        self._pub_discharge = self.create_publisher(FluidPressure, "pump/discharge_pressure", EVENT_QOS)
-        self._pub_valves = self.create_publisher(JointState, "pump/valves", SAMPLE_QOS)
-        self._pub_force = self.create_publisher(Float64MultiArray, "rod_string/axial_force", EVENT_QOS)
-        self._pub_surface = self.create_publisher(PolygonStamped, "cards/surface", LATCHED_QOS)
-        self._pub_pump = self.create_publisher(PolygonStamped, "cards/pump", LATCHED_QOS)
-        self._pub_summary = self.create_publisher(DiagnosticArray, "stroke/summary", LATCHED_QOS)
-        self._pub_diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", EVENT_QOS)
-        self._pub_clock = None  # created when first needed
+        self._topic_publishers = {name: self.create_publisher(topic.type, name, topic.qos)
+                            for name, topic in topics.published(self.params).items()
+                            if name != "/clock" and not name.startswith("unit/")}  # unit/*: UnitTopics
+        self._pub_diagnostics = self._topic_publishers["/diagnostics"]
         self.create_subscription(JointState, "polished_rod/command", self._on_command, COMMAND_QOS)
         if self.params.drive.mode != "external":  # external: the unit node (srs-sim unit) serves these
             self.create_subscription(Float64, "unit/speed_command", self._on_speed_command, EVENT_QOS)
@@ -138,27 +126,14 @@ class WellNode(Node):
         p = self.params
         self.command = CommandedMotion(p.drive.command_timeout) if p.drive.mode == "external" else None
         self.sim = Simulation(p, drive=self.command)  # None: the built-in HarmonicUnit
-        self._blocks: list = []
-        self.sim.listeners.append(self._blocks.append)
         if self.unit_topics is not None:
             self.unit_topics.reset(self.sim)
-        self._sample_schedule = SimTimeSchedule(p.publish_rate)
-        self._profile_schedule = SimTimeSchedule(PROFILE_RATE)
-        self._profiles: list = []
-        self._strokes_published = 0
-        first = self.sim.latest_sample()[0]
-        self._last_valves = first[[COLUMN["standing_valve_open"], COLUMN["traveling_valve_open"]]].copy()
         if self.pacer is None:  # kept across resets: its counters are the node's
             self.pacer = Pacer(self.sim.h, p.real_time_factor)
         self.pacer.anchor(time.monotonic(), self.sim.t)
-        self._capture_profile()
-        self._publish_samples(first[None, :], np.array([0]), np.array([0]))
-        self._publish_profiles()
-
-    def _capture_profile(self) -> None:
-        sim = self.sim
-        forces = messages.node_forces(sim.dynamics.axial_force(sim.x)[0], sim.dynamics.geometry.element_length)
-        self._profiles.append((sim.t, forces, float(sim.latest[0, RAW_FIELDS.index("intake_pressure")])))
+        extras = self.unit_topics.stroke_values if self.unit_topics is not None else None
+        self.outputs = WellOutputs(self.sim, p, self._emit, clock_on=self._clock_on, stroke_extras=extras,
+                                   summary_name=f"{self.get_fully_qualified_name()}: stroke")
 
     def _tick(self) -> None:
         now = time.monotonic()
@@ -171,15 +146,14 @@ class WellNode(Node):
 
     def _run_steps(self, limit: int | None, deadline: float) -> int:
         """Up to ``limit`` model steps (None: no limit) until the wall-clock ``deadline``."""
-        sim, profile_due = self.sim, self._profile_schedule.due
+        sim, after_step = self.sim, self.outputs.after_step
         unit_step = self.unit_topics.after_step if self.unit_topics is not None else None
         done = 0
         while limit is None or done < limit:
             chunk = CHECK_EVERY if limit is None else min(CHECK_EVERY, limit - done)
             for _ in range(chunk):
                 sim.step()
-                if profile_due(sim.t):
-                    self._capture_profile()
+                after_step()
                 if unit_step is not None:
                     unit_step()
             done += chunk
@@ -197,70 +171,24 @@ class WellNode(Node):
             payload = hook(publisher, msg, t) or payload
         publisher.publish(payload)
 
+    def _emit(self, name: str, payload, t: float) -> None:
+        """WellOutputs' emit: publish on the topic of that table name (/clock's publisher made when first used)."""
+        publisher = self._topic_publishers.get(name)
+        if publisher is None:
+            publisher = self._topic_publishers[name] = self.create_publisher(
+                topics.PUBLISHED[name].type, name, topics.PUBLISHED[name].qos)
+        self._publish(publisher, payload, t)
+
     def _clock_on(self) -> bool:
-        return self.params.publish_clock or self.params.real_time_factor != 1.0
+        return topics.clock_published(self.params)
 
     def _publish_outputs(self) -> None:
         self.sim.flush()
-        blocks = list(self._blocks)
-        self._blocks.clear()
-        valve_columns = [COLUMN["standing_valve_open"], COLUMN["traveling_valve_open"]]
-        for block in blocks:
-            rows = block[:, 0, :]
-            picked = self._sample_schedule.select(rows[:, COLUMN["t"]])
-            valves = rows[:, valve_columns]
-            before = np.vstack((self._last_valves, valves[:-1]))
-            changed = np.nonzero(np.any(valves != before, axis=1))[0]
-            self._last_valves = valves[-1].copy()
-            self._publish_samples(rows, picked, np.union1d(picked, changed))
-        self._publish_profiles()
+        self.outputs.publish_samples()
         if self.unit_topics is not None:
             self.unit_topics.publish()
-        self._publish_strokes()
+        self.outputs.publish_strokes()
         self._check_timeout()
-
-    def _publish_samples(self, rows: np.ndarray, picked: np.ndarray, valve_rows: np.ndarray) -> None:
-        clock_on = self._clock_on()
-        if clock_on and self._pub_clock is None:
-            self._pub_clock = self.create_publisher(ClockMsg, "/clock", EVENT_QOS)
-        for i in picked:
-            row = rows[i]
-            t = float(row[COLUMN["t"]])
-            self._publish(self._pub_rod, messages.polished_rod_state(row), t)
-            self._publish(self._pub_plunger, messages.plunger_state(row), t)
-            self._publish(self._pub_pressure, messages.fluid_pressure(t, row[COLUMN["pump_pressure"]]), t)
-            if clock_on:
-                self._publish(self._pub_clock, messages.clock(t), t)
-        for i in valve_rows:
-            row = rows[i]
-            self._publish(self._pub_valves, messages.valves(row), float(row[COLUMN["t"]]))
-
-    def _publish_profiles(self) -> None:
-        pump = self.sim.dynamics.pump
-        for t, forces, intake in self._profiles:
-            self._publish(self._pub_force, messages.axial_force_profile(forces), t)
-            self._publish(self._pub_intake, messages.fluid_pressure(t, intake), t)
-            self._publish(self._pub_discharge, messages.fluid_pressure(t, pump.discharge_pressure), t)
-        self._profiles.clear()
-
-    def _publish_strokes(self) -> None:
-        tracker = self.sim.trackers[0]
-        new = tracker.count - self._strokes_published
-        if new <= 0:
-            return
-        self._strokes_published = tracker.count
-        p = self.params
-        plunger_area = math.pi * p.pump.plunger_diameter ** 2 / 4.0
-        for stroke in tracker.strokes[-new:]:
-            t = float(stroke.t[-1])
-            surface, pump_card = cards.card_messages(stroke)
-            self._publish(self._pub_surface, surface, t)
-            self._publish(self._pub_pump, pump_card, t)
-            values = cards.stroke_values(stroke, plunger_area, faults=p.active_faults())
-            if self.unit_topics is not None:
-                values.update(self.unit_topics.stroke_values(stroke.number))
-            name = f"{self.get_fully_qualified_name()}: stroke"
-            self._publish(self._pub_summary, cards.summary_message(values, t, name, p.well.name), t)
 
     def _check_timeout(self) -> None:
         timed_out = self.command is not None and self.command.timed_out
@@ -339,6 +267,7 @@ class WellNode(Node):
             return
         changes, self._pending = self._pending, {}
         self.params = self.params.with_values(changes)
+        self.outputs.params = self.params  # the stroke summary's active faults
         self.sim.update_parameters(self.params)  # faults, tubing anchor, SPM: the model's run-time parameters
         drive, p = self.sim.drive, self.params
         for name in changes:
