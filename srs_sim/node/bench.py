@@ -209,8 +209,8 @@ def format_node_bench(result: dict) -> str:
         rec = result["flat_out_recording"]
         lines.append(
             f"node, real_time_factor 0, recording every topic: achieved real-time factor "
-            f"{rec['achieved_real_time_factor']:.2f}, {100.0 * result['recording_slowdown']:.1f} % slower than "
-            f"not recording (windows ranged {result['spread']['flat_out_recording'][0]:.1f}-"
+            f"{rec['achieved_real_time_factor']:.2f}, {100.0 * abs(result['recording_slowdown']):.1f} % "
+            f"{'slower' if result['recording_slowdown'] >= 0.0 else 'faster'} than not recording (windows ranged {result['spread']['flat_out_recording'][0]:.1f}-"
             f"{result['spread']['flat_out_recording'][1]:.1f}), "
             f"{rec['recorded_messages']} messages recorded, {rec['dropped_messages']} dropped, "
             f"bag {rec['bag_bytes'] / 1e6:.1f} MB, recorder {rec['recorder_state']}")
