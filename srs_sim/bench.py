@@ -7,6 +7,7 @@ per wall second), microseconds per model step, and the step each used.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import time
 
@@ -14,12 +15,23 @@ from .model.parameters import WellParameters
 from .model.simulation import Simulation
 
 
-def pin_to_one_core() -> None:
-    """Run on one core, as the benchmark promises (where the OS allows it)."""
+@contextlib.contextmanager
+def one_core():
+    """Run on one core inside the block, as the benchmarks promise (where the OS allows it).
+
+    The process's CPU affinity is restored afterwards (a test that runs a
+    benchmark must not leave pytest, and the nodes it starts later, on one core).
+    """
     try:
-        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
+        before = os.sched_getaffinity(0)
+        os.sched_setaffinity(0, {min(before)})
     except (AttributeError, OSError):
-        pass
+        before = None
+    try:
+        yield
+    finally:
+        if before is not None:
+            os.sched_setaffinity(0, before)
 
 
 REPEATS = 3  # the best of a few runs: a shared machine only ever slows a run down
@@ -48,13 +60,13 @@ def measure(params: WellParameters, seconds: float) -> dict:
 
 def run_model_bench(params: WellParameters, seconds: float = 20.0) -> dict:
     """The JSON object of ``srs-sim bench --json``."""
-    pin_to_one_core()
     result = {}
-    for side, enabled in (("on", True), ("off", False)):
-        m = measure(params.with_values({"absorber.enabled": enabled}), seconds)
-        result[f"rtf_absorber_{side}"] = m["rtf"]
-        result[f"us_per_step_absorber_{side}"] = m["us_per_step"]
-        result[f"dt_absorber_{side}"] = m["dt"]
-        result[f"sim_seconds_per_cpu_second_absorber_{side}"] = m["rtf_cpu"]
-        result["elements"] = m["elements"]
+    with one_core():
+        for side, enabled in (("on", True), ("off", False)):
+            m = measure(params.with_values({"absorber.enabled": enabled}), seconds)
+            result[f"rtf_absorber_{side}"] = m["rtf"]
+            result[f"us_per_step_absorber_{side}"] = m["us_per_step"]
+            result[f"dt_absorber_{side}"] = m["dt"]
+            result[f"sim_seconds_per_cpu_second_absorber_{side}"] = m["rtf_cpu"]
+            result["elements"] = m["elements"]
     return result

@@ -58,3 +58,13 @@ def test_sweep_prints_a_row_per_value():
 def test_sweep_without_a_key_is_a_usage_error():
     r = run("sweep")
     assert r.returncode == 2 and "--sweep KEY=V1,V2" in r.stderr
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["--seconds", "0"], "--seconds 0.0: allowed is a number of seconds > 0"),
+    (["--record"], "--record measures the node recording: use it with --node"),
+])
+def test_bench_refuses_bad_options_in_one_line(args, fragment):
+    r = run("bench", *args)
+    assert r.returncode == 2
+    assert fragment in r.stderr and len(r.stderr.strip().splitlines()) == 1

@@ -79,7 +79,9 @@ def test_bench_node_reports_cpu_at_wall_clock_pace_and_the_flat_out_factor():
     from srs_sim.node.testing import offline_parameters
 
     params = offline_parameters()
+    affinity = os.sched_getaffinity(0)
     result = bench_node(params, seconds=0.5, domain_id=DOMAIN + 1, record=True, rounds=2)
+    assert os.sched_getaffinity(0) == affinity  # the benchmark ran on one core and gave the others back
     assert result["nodes"] == 51 and result["time_step"] > 0.0
     assert 0.0 < result["realtime"]["cpu_percent"] < 200.0
     assert 0.5 < result["realtime"]["achieved_real_time_factor"] < 1.5

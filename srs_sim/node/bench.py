@@ -9,7 +9,7 @@ from pathlib import Path
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 
-from srs_sim.bench import pin_to_one_core
+from srs_sim.bench import one_core
 from srs_sim.model.parameters import WellParameters
 from srs_sim.model.simulation import Simulation
 
@@ -103,13 +103,13 @@ def bench_node(params: WellParameters | dict | None = None, seconds: float = 6.0
     node at factor 0 and an offline :class:`Simulation` of the same
     parameters take turns, ``rounds`` windows each (and, with ``record``, a
     window of the same node recording every topic), in the order A B C,
-    C B A, A B C, ... so that a slow drift of the machine's speed cancels
-    out of the ratios, each window one stroke
-    of sim time (60 / drive.spm s: the cost of a step depends on where in
-    the stroke it is). Reported is the best window of each kind, and the
-    ratios of the bests: load from elsewhere only ever slows a window down
-    (on a shared machine by up to a factor of 2, from one second to the
-    next, so short windows and many of them).
+    C B A, A B C, ..., each window one stroke of sim time (60 / drive.spm
+    s: the cost of a step depends on where in the stroke it is). Reported
+    are the best window of each kind and the ratios of the bests: load
+    from elsewhere only ever slows a window down (on a shared machine by
+    up to a factor of 2, from one second to the next: hence short windows,
+    and many of them). The process runs on one core while measuring and
+    gets its CPU affinity back afterwards.
 
     Parameters
     ----------
@@ -134,18 +134,24 @@ def bench_node(params: WellParameters | dict | None = None, seconds: float = 6.0
         ``achieved_real_time_factor`` (sim seconds per wall second),
         ``steps_per_second``, ``cpu_percent``; ``offline``: the same for
         the offline model; ``node_to_offline``: the ratio of the two
-        factors; ``spread``: the lowest and highest factor of each kind; ``window_sim_seconds``, ``rounds``, ``time_step`` [s] and
-        ``nodes`` of the string. With ``record``: ``flat_out_recording``
+        factors; ``spread``: the lowest and highest factor of each kind;
+        ``window_sim_seconds``, ``rounds``, ``time_step`` [s] and ``nodes``
+        of the string. With ``record``: ``flat_out_recording``
         (also ``recorded_messages``, ``dropped_messages``, ``bag_bytes``,
         ``recorder_state``) and ``recording_slowdown``: 1 - its factor over
         the flat-out factor.
     """
-    pin_to_one_core()
+    with one_core():
+        return _measure(params, seconds, domain_id, record, rounds)
+
+
+def _measure(params, seconds: float, domain_id, record: bool, rounds: int) -> dict:
     if isinstance(params, WellParameters):
         overrides = values_of(params)
     else:
         overrides = dict(params or {})
-    with _InProcessNode({**overrides, "real_time_factor": 1.0, "record.enabled": False}, domain_id) as (node, executor):
+    realtime_overrides = {**overrides, "real_time_factor": 1.0, "record.enabled": False}
+    with _InProcessNode(realtime_overrides, domain_id) as (node, executor):
         realtime = _window(node, executor, seconds)
         stroke = 60.0 / node.params.drive.spm
         result = {"time_step": float(node.sim.h), "nodes": int(node.sim.dynamics.n),
@@ -155,7 +161,7 @@ def bench_node(params: WellParameters | dict | None = None, seconds: float = 6.0
             _InProcessNode({**overrides, "real_time_factor": 0.0, "record.enabled": False,
                             "record.path": folder, "record.topics": []}, domain_id) as (node, executor):
         sim = Simulation(node.params)
-        _offline_window(sim, WARM_UP)
+        _offline_window(sim, 1.0)  # 1 s of sim time: the kernels loaded, the start-up transient left
         def recording_window():
             node.recording.start()
             recorder = node.recording.recorder

@@ -7,10 +7,10 @@ stays empty (none of these quantities lives in a TF frame). Units are SI.
 The high-rate messages (the JointStates, FluidPressure, Clock, the axial
 force profile and the cards) are built as their CDR bytes
 (:mod:`srs_sim.node.cdr_layout`): ``Publisher.publish`` sends bytes as they
-are and the recorder writes them as they are. Subscribers receive the
-ordinary messages. :func:`decoded` turns such bytes back into a message
-object (for tests and tools). The low-rate ones (stroke summary,
-diagnostics) are message objects.
+are and the recorder writes them as they are; subscribers receive the
+ordinary messages (``rclpy.serialization.deserialize_message`` turns the
+bytes into one in-process). The low-rate ones (stroke summary, diagnostics)
+are message objects.
 """
 
 from __future__ import annotations
@@ -137,12 +137,6 @@ def polygon(t: float, points: np.ndarray) -> bytes:
     xyz = np.zeros((xy.shape[0], 3), dtype="<f4")
     xyz[:, :2] = xy
     return _POLYGON.pack(*stamp_parts(t), xy.shape[0]) + xyz.tobytes()
-
-
-def decoded(data: bytes, msg_type):
-    """The message object of CDR bytes from these builders (``rclpy.serialization``)."""
-    from rclpy.serialization import deserialize_message
-    return deserialize_message(data, msg_type)
 
 
 def key_values(values: dict) -> list[KeyValue]:

@@ -82,11 +82,13 @@ class WellNode(Node):
         self.add_pre_set_parameters_callback(lambda params: [normalized_parameter(p) for p in params])
         self.add_on_set_parameters_callback(self._validate_parameters)
         self.add_post_set_parameters_callback(self._accept_parameters)
-        self.publish_hooks: list = []  # callables (publisher, message, sim_time) -> None or CDR bytes, before each publish
+        # Callables (publisher, message or its CDR bytes, sim_time) -> None or CDR bytes, before each publish.
+        self.publish_hooks: list = []
 
-        self._topic_publishers = {name: self.create_publisher(topic.type, name, topic.qos)
-                            for name, topic in topics.published(self.params).items()
-                            if name != "/clock" and not name.startswith("unit/")}  # unit/*: UnitTopics
+        self._topic_publishers = {  # unit/*: UnitTopics'; /clock: made when first used
+            name: self.create_publisher(topic.type, name, topic.qos)
+            for name, topic in topics.published(self.params).items()
+            if name != "/clock" and not name.startswith("unit/")}
         self._pub_diagnostics = self._topic_publishers["/diagnostics"]
         self.create_subscription(JointState, "polished_rod/command", self._on_command, COMMAND_QOS)
         if self.params.drive.mode != "external":  # external: the unit node (srs-sim unit) serves these
