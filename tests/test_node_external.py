@@ -153,3 +153,23 @@ def test_a_command_timeout_holds_the_rod_and_says_so(harness):
     t = np.array([stamp_seconds(m.header.stamp) for m in rod])
     s = np.array([m.position[0] for m in rod])
     assert np.all(np.abs(np.diff(s)) <= 6.0 * np.diff(t))
+
+
+def test_a_late_stream_is_waited_for_not_overtaken(harness):
+    """A stream that pauses for less than command_timeout/real_time_factor of wall time loses nothing."""
+    import time
+    well = harness.add_short_well({**EXTERNAL, "drive.command_timeout": 5.0})  # patience 5/5 = 1 s of wall time
+    p = offline_parameters()
+    t0 = start_time(well)
+    stream = Stream(harness, well, lambda tau: harmonic(p, tau), t0, until=t0 + 1.0)
+    stream.run_until(t0 + 0.5)
+    horizon = t0 + 1.0  # the stream stops here for a while (its lead is 1 s: all of it is out)
+    assert harness.spin_until(lambda: well.sim.t >= horizon - well.sim.h, 5.0)
+    pause_end, seen = time.monotonic() + 0.1, []
+    harness.spin_until(lambda: (seen.append(well.sim.t), time.monotonic() >= pause_end)[1], 5.0)
+    assert max(seen) <= horizon + 1e-9  # held at the newest sample; 0.5 s of sim time were due by the clock
+    stream.until = t0 + 100.0
+    stream.run_until(t0 + 2.0)
+    assert well.command.rejected_total == 0  # overtaken, the resumed samples would be refused as late
+    assert not well.command.timed_out and well.command_wait.waited > 0.05
+    assert well.diagnostic_values()["waited_for_commands_s"] == well.command_wait.waited

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from srs_sim.node.pacing import Pacer, SimTimeSchedule
+from srs_sim.node.pacing import CommandWait, Pacer, SimTimeSchedule
 
 
 def test_steps_due_follow_the_wall_clock_times_the_factor():
@@ -68,3 +68,29 @@ def test_due_and_select_agree():
     t = np.cumsum(np.full(5000, 0.0013))
     a, b = SimTimeSchedule(10.0), SimTimeSchedule(10.0)
     assert list(a.select(t)) == [i for i, x in enumerate(t) if b.due(x)]
+
+
+H = 0.001
+
+
+def test_a_live_stream_is_not_overtaken_and_the_wait_is_counted():
+    wait = CommandWait(patience=0.5)
+    # 30 steps due, the newest command 10 steps ahead: only those 10 run.
+    assert wait.limit(30, wall=0.0, sim_time=1.0, h=H, horizon=1.010, live=True) == 10
+    assert wait.limit(30, wall=0.1, sim_time=1.010, h=H, horizon=1.010, live=True) == 0
+    assert wait.limit(30, wall=0.3, sim_time=1.010, h=H, horizon=1.010, live=True) == 0
+    assert wait.waited == pytest.approx(0.3)
+    # A newer command: the plan fits again, everything due runs.
+    assert wait.limit(30, wall=0.35, sim_time=1.010, h=H, horizon=1.100, live=True) == 30
+    # Factor 0 (no limit from the pacer): up to the horizon.
+    assert wait.limit(None, wall=0.4, sim_time=1.040, h=H, horizon=1.100, live=True) == 60
+
+
+def test_a_silent_stream_is_left_behind_after_the_patience_and_no_stream_is_never_waited_for():
+    wait = CommandWait(patience=0.5)
+    assert wait.limit(20, wall=0.0, sim_time=2.0, h=H, horizon=2.0, live=True) == 0
+    assert wait.limit(20, wall=0.5, sim_time=2.0, h=H, horizon=2.0, live=True) == 0
+    assert wait.limit(20, wall=0.51, sim_time=2.0, h=H, horizon=2.0, live=True) == 20  # gone: run on
+    assert wait.limit(20, wall=0.6, sim_time=2.02, h=H, horizon=2.0, live=True) == 20
+    assert CommandWait(0.5).limit(20, wall=0.0, sim_time=0.0, h=H, horizon=0.0, live=False) == 20
+    assert CommandWait(0.5).limit(None, wall=0.0, sim_time=0.0, h=H, horizon=0.0, live=False) is None

@@ -111,3 +111,47 @@ class SimTimeSchedule:
             self._last = k
             return True
         return False
+
+
+class CommandWait:
+    """External mode: a tick does not step past the newest command while the stream is live.
+
+    A command stream that is a little late (a busy machine, a controller
+    in another process whose callbacks waited behind a catch-up tick) is
+    waited for instead of being overtaken: overtaken, its next samples
+    would be refused as late, the rod braked and held, and the stream's
+    return refused again as a jump. A stream that brings no newer sample
+    for more than ``patience`` wall seconds is left behind: the well runs
+    on, and the rod is braked, held and timed out as without this wait.
+    With real-time factor 0 the well so runs at the stream's pace.
+
+    Parameters
+    ----------
+    patience : float
+        Wall seconds without a newer command after which the well runs on  [s].
+    """
+
+    def __init__(self, patience: float):
+        self.patience = float(patience)
+        self.waited = 0.0  # wall seconds the well was held back, in total
+        self._horizon: float | None = None
+        self._heard = 0.0  # wall time the horizon last moved
+        self._held_at: float | None = None  # wall time of the last tick that was held back
+
+    def limit(self, steps: int | None, wall: float, sim_time: float, h: float, horizon: float,
+              live: bool) -> int | None:
+        """The steps a tick may run (``steps``: the pacer's plan, None = no limit).
+
+        ``horizon`` is the newest accepted command's time; ``live``: the
+        stream has started and has not timed out.
+        """
+        if horizon != self._horizon:
+            self._horizon, self._heard = horizon, wall
+        room = max(0, int(math.floor((horizon - sim_time) / h + 1e-9)))
+        if not live or (steps is not None and steps <= room) or wall - self._heard > self.patience:
+            self._held_at = None
+            return steps
+        if self._held_at is not None:
+            self.waited += wall - self._held_at
+        self._held_at = wall
+        return room

@@ -35,7 +35,7 @@ from srs_sim.model.parameters import ParameterError, parameter_specs
 from srs_sim.model.simulation import Simulation
 
 from . import diagnostics, messages, recording, topics
-from .pacing import Pacer
+from .pacing import CommandWait, Pacer
 from .ros_parameters import (accept_set, declare_all, is_ros_own, normalized_parameter, validate_set,
                              validated_values)
 from .topics import COMMAND_QOS, EVENT_QOS  # shared with the recorder
@@ -132,6 +132,7 @@ class WellNode(Node):
             self.unit_topics.reset(self.sim)
         if self.pacer is None:  # kept across resets: its counters are the node's
             self.pacer = Pacer(self.sim.h, p.real_time_factor)
+            self.command_wait = CommandWait(p.drive.command_timeout)
         self.pacer.anchor(time.monotonic(), self.sim.t)
         extras = self.unit_topics.stroke_values if self.unit_topics is not None else None
         self.outputs = WellOutputs(self.sim, p, self._emit, clock_on=self._clock_on, stroke_extras=extras,
@@ -141,6 +142,11 @@ class WellNode(Node):
         now = time.monotonic()
         self._apply_pending(now)
         steps, late = self.pacer.plan(now, self.sim.t)
+        c = self.command
+        if c is not None:  # a live command stream is waited for, not overtaken (pacing.CommandWait)
+            self.command_wait.patience = c.command_timeout / max(self.params.real_time_factor, 1.0)
+            steps = self.command_wait.limit(steps, now, self.sim.t, self.sim.h, c.newest_sample_time,
+                                            live=c.accepted > 0 and not c.timed_out)
         deadline = now + (FAST_BUDGET if steps is None else TICK_BUDGET)
         done = self._run_steps(steps, deadline)
         self.pacer.done(done, late)
@@ -235,6 +241,7 @@ class WellNode(Node):
                 "command_timeout": c.timed_out,
                 "command_timeout_s": c.command_timeout,
                 "command_lead": c.lead,
+                "waited_for_commands_s": self.command_wait.waited,
                 "ignored_speed_commands": self.ignored_commands,
             })
         values.setdefault("command_timeout", False)
