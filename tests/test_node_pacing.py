@@ -94,3 +94,13 @@ def test_a_silent_stream_is_left_behind_after_the_patience_and_no_stream_is_neve
     assert wait.limit(20, wall=0.6, sim_time=2.02, h=H, horizon=2.0, live=True) == 20
     assert CommandWait(0.5).limit(20, wall=0.0, sim_time=0.0, h=H, horizon=0.0, live=False) == 20
     assert CommandWait(0.5).limit(None, wall=0.0, sim_time=0.0, h=H, horizon=0.0, live=False) is None
+
+
+def test_the_patience_counts_from_running_into_the_newest_sample_not_from_its_arrival():
+    wait = CommandWait(patience=0.5)
+    # A sample 1 s ahead arrives; the well needs 2 s of wall time to get there, unhindered.
+    for k in range(20):
+        assert wait.limit(50, wall=0.1 * k, sim_time=0.05 * k, h=H, horizon=1.0, live=True) == 50
+    assert wait.limit(50, wall=2.0, sim_time=1.0, h=H, horizon=1.0, live=True) == 0  # now it waits
+    assert wait.limit(50, wall=2.4, sim_time=1.0, h=H, horizon=1.0, live=True) == 0
+    assert wait.limit(50, wall=2.6, sim_time=1.0, h=H, horizon=1.0, live=True) == 50

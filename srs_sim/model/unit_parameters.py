@@ -74,7 +74,7 @@ class Unit:
     brake_torque: float = param(89.0e3, "N*m", "Brake capacity at the crankshaft, applied while the motor is off (default: the 89 kN*m reducer rating).", low=0.0, high=1e7)
     slip_compensation: bool = param(True, "", "Trim the VSD frequency once per stroke so that the measured stroke rate equals drive.spm.", runtime=True)
     initial_motion: str = param("steady", "", "At t = 0 the unit is at the bottom of the stroke turning at drive.spm (steady) or at rest, ramping up (rest).", choices=("steady", "rest"))
-    command_lead: float = param(0.05, "s", "srs-sim unit (the unit as its own node): how far the stamps of its polished_rod/command run ahead of the newest polished_rod/state, so the well can interpolate; the unit feels the load this much late. Give it real_time_factor*0.05 s or more.", low=0.001, high=5.0)
+    command_lead: float = param(0.05, "s", "srs-sim unit (the unit as its own node): how far the stamps of its polished_rod/command run ahead of the newest polished_rod/state, so the well can interpolate; the unit feels the load this much late. More than 2/publish_rate (one state sample period plus one unit step), or the loop stalls; an srs_sim well node waits for commands that come late.", low=0.001, high=5.0)
 
 
 def unit_geometry(unit: Unit, stroke_length: float) -> BeamUnitGeometry:

@@ -120,22 +120,23 @@ class CommandWait:
     in another process whose callbacks waited behind a catch-up tick) is
     waited for instead of being overtaken: overtaken, its next samples
     would be refused as late, the rod braked and held, and the stream's
-    return refused again as a jump. A stream that brings no newer sample
-    for more than ``patience`` wall seconds is left behind: the well runs
-    on, and the rod is braked, held and timed out as without this wait.
-    With real-time factor 0 the well so runs at the stream's pace.
+    return refused again as a jump. Once the well has run into the newest
+    sample, it waits up to ``patience`` wall seconds for a newer one; a
+    stream that stays silent longer is left behind: the well runs on, and
+    the rod is braked, held and timed out as without this wait. With
+    real-time factor 0 the well so runs at the stream's pace.
 
     Parameters
     ----------
     patience : float
-        Wall seconds without a newer command after which the well runs on  [s].
+        Wall seconds the well waits at the newest sample before it runs on  [s].
     """
 
     def __init__(self, patience: float):
         self.patience = float(patience)
         self.waited = 0.0  # wall seconds the well was held back, in total
         self._horizon: float | None = None
-        self._heard = 0.0  # wall time the horizon last moved
+        self._since: float | None = None  # wall time the well ran into the present horizon
         self._held_at: float | None = None  # wall time of the last tick that was held back
 
     def limit(self, steps: int | None, wall: float, sim_time: float, h: float, horizon: float,
@@ -145,10 +146,15 @@ class CommandWait:
         ``horizon`` is the newest accepted command's time; ``live``: the
         stream has started and has not timed out.
         """
-        if horizon != self._horizon:
-            self._horizon, self._heard = horizon, wall
+        if horizon != self._horizon:  # a newer sample: a new wait, if any
+            self._horizon, self._since = horizon, None
         room = max(0, int(math.floor((horizon - sim_time) / h + 1e-9)))
-        if not live or (steps is not None and steps <= room) or wall - self._heard > self.patience:
+        if not live or (steps is not None and steps <= room):
+            self._held_at = None
+            return steps
+        if self._since is None:
+            self._since = wall
+        if wall - self._since > self.patience:  # the stream is gone: run on
             self._held_at = None
             return steps
         if self._held_at is not None:

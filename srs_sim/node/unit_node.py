@@ -38,9 +38,9 @@ the initial load, as in ``drive.mode: unit``.
 
 The loop feels the load one ``unit.command_lead`` late. That phase-shifts
 the damping that the motor's slip gives the rod string's first mode, so
-keep the lead as small as the consumer's pace allows (about
-``real_time_factor*0.05`` s for a well node, which steps in ticks of 20 ms
-of wall time); docs/interface.md gives the measured effect.
+keep the lead small: more than ``2/publish_rate`` (or the loop stalls); a
+well node waits for commands that come late, at the cost of its pace;
+docs/interface.md gives the measured effect.
 """
 
 from __future__ import annotations
@@ -133,10 +133,16 @@ class UnitNode(Node):
         self._achieved = diagnostics.AchievedFactor(time.monotonic())
         self._tick_timer = self.create_timer(TICK_PERIOD, self._tick, clock=steady)
         self._diagnostics_timer = self.create_timer(DIAGNOSTICS_PERIOD, self._publish_diagnostics, clock=steady)
-        if p.unit.command_lead < 0.04 * max(p.real_time_factor, 1.0):
+        if p.unit.command_lead <= 2.0 / p.publish_rate:
+            self.get_logger().warning(
+                f"unit.command_lead = {p.unit.command_lead:g} s is not more than 2/publish_rate = "
+                f"{2.0 / p.publish_rate:g} s: a step needs a state sample newer than its command time minus the "
+                f"lead, and the well has sent none newer than its last command: the loop stalls")
+        elif p.unit.command_lead < 0.04 * p.real_time_factor:
             self.get_logger().warning(
                 f"unit.command_lead = {p.unit.command_lead:g} s is short for real_time_factor "
-                f"{p.real_time_factor:g}: a well node steps 0.02 s of wall time at once, so commands may arrive late")
+                f"{p.real_time_factor:g}: a well node steps 0.02 s of wall time at once and will wait for the "
+                f"commands (it then runs slower than its real_time_factor)")
 
     # -- the loop ----------------------------------------------------------
     @property

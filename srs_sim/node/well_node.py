@@ -132,7 +132,7 @@ class WellNode(Node):
             self.unit_topics.reset(self.sim)
         if self.pacer is None:  # kept across resets: its counters are the node's
             self.pacer = Pacer(self.sim.h, p.real_time_factor)
-            self.command_wait = CommandWait(p.drive.command_timeout)
+            self.command_wait = CommandWait(p.drive.command_timeout)  # patience set every tick
         self.pacer.anchor(time.monotonic(), self.sim.t)
         extras = self.unit_topics.stroke_values if self.unit_topics is not None else None
         self.outputs = WellOutputs(self.sim, p, self._emit, clock_on=self._clock_on, stroke_extras=extras,
