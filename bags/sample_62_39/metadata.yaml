@@ -4,7 +4,7 @@ rosbag2_bagfile_information:
   duration:
     nanoseconds: 45000042886
   starting_time:
-    nanoseconds_since_epoch: 120000770590
+    nanoseconds_since_epoch: 90000085773
   message_count: 18976
   topics_with_message_count:
     - topic_metadata:
@@ -234,7 +234,7 @@ rosbag2_bagfile_information:
   files:
     - path: sample_62_39_0.mcap
       starting_time:
-        nanoseconds_since_epoch: 120000770590
+        nanoseconds_since_epoch: 90000085773
       duration:
         nanoseconds: 45000042886
       message_count: 18976
