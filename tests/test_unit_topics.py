@@ -1,7 +1,11 @@
 """drive.mode unit: unit/crank and unit/motor, the unit's stroke-summary values, unit/run and speed commands.
 
 The short test well at 12 SPM (5 s strokes; the paper's unit gives at most
-14.3 SPM at twice its motor's rated frequency), real-time factor 10.
+14.3 SPM at twice its motor's rated frequency), real-time factor 4: the unit
+drive steps in Python (~0.2 ms a step), so this well runs at most ~8x real
+time here in unit mode; asked for 10x, the node's ticks fill the executor it
+shares with the test's subscribers, which then fall behind (a 15 s wait took
+35 s and failed in CI on a slower day).
 """
 
 import math
@@ -23,7 +27,7 @@ from srs_sim.node.unit_topics import max_spm
 
 DOMAIN = 200
 SPM = 12.0
-UNIT = {"drive.mode": "unit", "drive.spm": SPM}
+UNIT = {"drive.mode": "unit", "drive.spm": SPM, "real_time_factor": 4.0}
 PAGE = Path(__file__).resolve().parents[1] / "docs" / "interface.md"
 
 
