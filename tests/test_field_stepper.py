@@ -6,7 +6,10 @@ import numpy as np
 import pytest
 
 from srs_sim.field.field_stepper import CHUNK, FieldStepper
+from srs_sim.control.pacing import SimTimeSchedule
 from srs_sim.model.simulation import Simulation
+from srs_sim.model.steady_state import COLUMN
+from srs_sim.model.simulation_batch import SimulationBatch
 
 from helpers import pump_off_demo, well_62_39
 
@@ -50,7 +53,7 @@ def test_every_well_takes_its_own_steps_and_ends_where_it_would_alone():
 def test_a_budget_that_runs_out_steps_the_wells_furthest_behind_first():
     p = well_62_39(**FAST)
     clock = itertools.count()  # every look at the clock is one tick later
-    stepper = FieldStepper(clock=lambda: next(clock))
+    stepper = FieldStepper(clock=lambda: next(clock), batch=False)  # three turns (as a batch they would be one)
     for _ in range(3):
         stepper.add(Simulation(p))
     deadline = next(clock) + 2  # room for two turns
@@ -122,3 +125,119 @@ def test_one_limit_per_well():
         stepper.advance([1, 2], NEVER)
     with pytest.raises(ValueError, match="chunk = 0"):
         FieldStepper(chunk=0)
+
+
+# -- batches: twins step as one, bit for bit ----------------------------------------------------------------
+
+
+def twins_with_histories(p, stopped_for=300, lead=700):
+    """Three Simulations of one configuration at one time, their cranks at different angles.
+
+    The second's unit was stopped for ``stopped_for`` steps and started again, the third started
+    ``stopped_for`` steps late, so their valves open and close at other steps than the first's.
+    """
+    sims = [Simulation(p) for _ in range(3)]
+    sims[1].set_running(False)
+    sims[2].set_running(False)
+    for k in range(lead):
+        if k == 50:
+            sims[1].set_running(True)  # after a stop of its own: the unit ramps down, then up again
+        if k == stopped_for:
+            sims[2].set_running(True)
+        for sim in sims:
+            sim.step()
+    return sims
+
+
+def blocks_of(sim):
+    blocks = []
+    sim.listeners.append(lambda block: blocks.append(block.copy()))
+    return blocks
+
+
+def test_twin_wells_step_as_one_batch_and_each_ends_where_it_would_alone():
+    p = pump_off_demo(rod_string__element_length=20.0)
+    field, reference = twins_with_histories(p), twins_with_histories(p)
+    assert len({(sim.drive.batch_key(), sim.t) for sim in field}) == 1  # the same unit state and time
+    assert len({float(sim.drive.phase[0]) for sim in field}) == 3  # but three crank angles
+    stepper = FieldStepper()
+    captured, expected = [[] for _ in field], [[] for _ in field]
+    schedule = [SimTimeSchedule(10.0, sim.t) for sim in field]
+    for sim, rows, when in zip(field, captured, schedule):  # a 10 Hz hook, as the node's profile
+        stepper.add(sim, [lambda sim=sim, rows=rows, when=when: rows.append(sim.x.copy()) if when.due(sim.t)
+                          else None], hooks_from=when.next_time)
+    got = [blocks_of(sim) for sim in field]
+    want = [blocks_of(sim) for sim in reference]
+    plans = [(333, 333, 333), (16, 16, 16), (5000, 5000, 5000)]
+    for plan in plans:
+        assert stepper.advance(list(plan), NEVER) == list(plan)
+    assert stepper.batched_wells == 3 and stepper.batched_steps == 3 * sum(p[0] for p in plans)
+    own = [SimTimeSchedule(10.0, sim.t) for sim in reference]
+    for _ in range(sum(p[0] for p in plans)):
+        for sim, rows, when in zip(reference, expected, own):
+            sim.step()
+            if when.due(sim.t):
+                rows.append(sim.x.copy())
+    # Valve events, at other steps in each well: the times the standing valve changed.
+    sv = COLUMN["standing_valve_open"]
+    changes = [tuple(np.nonzero(np.diff(np.concatenate(w)[:, 0, sv]))[0]) for w in want]
+    assert all(len(c) >= 2 for c in changes) and len(set(changes)) == 3
+    for sim, alone_sim, g, w, c, e in zip(field, reference, got, want, captured, expected):
+        sim.flush()
+        alone_sim.flush()
+        assert sim.t == alone_sim.t and sim.step_count == alone_sim.step_count
+        assert sim.event_count == alone_sim.event_count
+        np.testing.assert_array_equal(sim.x, alone_sim.x)  # bit for bit
+        np.testing.assert_array_equal(sim.latest, alone_sim.latest)
+        assert [b.shape for b in g] == [b.shape for b in w]  # the same blocks flushed
+        np.testing.assert_array_equal(np.concatenate(g), np.concatenate(w))
+        assert len(c) == len(e) > 5  # the hook ran after the same steps, with the same states
+        np.testing.assert_array_equal(np.array(c), np.array(e))
+        assert [s.number for s in sim.trackers[0].strokes] == [s.number for s in alone_sim.trackers[0].strokes]
+
+
+def test_wells_differing_in_unit_state_parameters_or_limit_step_apart():
+    p = well_62_39(**FAST)
+    sims = [Simulation(p) for _ in range(5)]
+    sims[1].set_running(False)  # its unit stopped
+    sims[2].update_parameters(p.with_values({"faults.parted_rod_depth": 300.0}))  # a fault set at run time
+    stepper = FieldStepper()
+    for sim in sims:
+        stepper.add(sim)
+    assert stepper.advance([10, 10, 10, 10, 7], NEVER) == [10, 10, 10, 10, 7]
+    assert stepper.batched_wells == 2  # only wells 0 and 3 share everything (the fifth had another limit)
+    assert stepper.advance([10, 10, 10, 10, 10], NEVER) == [10] * 5
+    assert stepper.batched_wells == 2  # 0 and 3 again; the fifth is 3 steps behind them, at another time
+
+
+def test_an_error_in_a_batch_step_fails_only_the_well_at_fault(monkeypatch):
+    p = well_62_39(**FAST)
+    sims, reference = [Simulation(p) for _ in range(3)], [Simulation(p) for _ in range(3)]
+    stepper = FieldStepper()
+    wells = [stepper.add(sim) for sim in sims]
+    bad = sims[1]
+    original_step, original_batch_step = Simulation.step, SimulationBatch.step
+
+    def step(sim):  # the well's own numbers overflow once it passes 40 steps, in a batch or alone
+        if sim is bad and sim.step_count >= 40:
+            raise FloatingPointError("overflow in the chamber pressure")
+        return original_step(sim)
+
+    def batch_step(batch):
+        if bad in batch.members and batch.t > 39.5 * bad.h:  # all started at t = 0: 40 steps taken
+            raise FloatingPointError("overflow in the chamber pressure")
+        return original_batch_step(batch)
+
+    monkeypatch.setattr(Simulation, "step", step)
+    monkeypatch.setattr(SimulationBatch, "step", batch_step)
+    assert stepper.advance([100, 100, 100], NEVER) == [100, 40, 100]
+    assert wells[1].failure.reason == "FloatingPointError: overflow in the chamber pressure"
+    assert stepper.advance([50, 50, 50], NEVER) == [50, 0, 50]
+    assert stepper.batched_wells == 2  # the two left step as one batch again
+    monkeypatch.undo()
+    for sim in reference:
+        for _ in range(150):
+            sim.step()
+    for sim, alone_sim in zip(sims[::2], reference[::2]):
+        assert sim.step_count == 150
+        np.testing.assert_array_equal(sim.x, alone_sim.x)

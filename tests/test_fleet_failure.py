@@ -14,6 +14,7 @@ from std_srvs.srv import Trigger
 from srs_sim.field.field_file import field_from_document
 from srs_sim.model.parameter_declaration import GRAVITY
 from srs_sim.model.simulation import Simulation
+from srs_sim.model.simulation_batch import SimulationBatch
 
 from harness import CONFIG, LATCHED_DEEP, SHORT_WELL, Harness
 
@@ -42,7 +43,7 @@ def mean_load(card) -> float:
     return float(np.mean([p.y for p in card.polygon.points[:-1]]))  # the last point closes the polygon
 
 
-def test_a_failing_well_reports_it_and_stops_publishing_while_the_others_go_on():
+def test_a_failing_well_reports_it_and_stops_publishing_while_the_others_go_on(monkeypatch):
     f = field()
     with Harness() as h:
         fleet = h.add_fleet(f)
@@ -50,6 +51,7 @@ def test_a_failing_well_reports_it_and_stops_publishing_while_the_others_go_on()
         cards = {ns: h.subscribe(PolygonStamped, f"{ns}/cards/surface", LATCHED_DEEP) for ns in NS}
         diagnostics = h.subscribe(DiagnosticArray, "/diagnostics")
         assert h.spin_until(lambda: all(len(c) >= 1 for c in cards.values()), 60.0)
+        assert fleet.stepper.batched_wells == 3  # the three are twins: they step as one batch
 
         # A parted rod set at run time, as an operator's tool would (the parameter service): physics, not a
         # failure. The polished rod then carries only the rods above the break, far less than the whole string.
@@ -69,6 +71,16 @@ def test_a_failing_well_reports_it_and_stops_publishing_while_the_others_go_on()
             return original()
 
         broken.sim.step = step
+        # Wells 1 and 2 are twins: they step as one batch, which raises too once the broken well is in it (the
+        # batch cannot tell which well's numbers overflowed; its members then step alone, from their last sync).
+        batch_step = SimulationBatch.step
+
+        def step_of_batch(batch):
+            if any(m is broken.sim for m in batch.members) and batch.t >= fail_at:
+                raise FloatingPointError("overflow in the chamber pressure")
+            return batch_step(batch)
+
+        monkeypatch.setattr(SimulationBatch, "step", step_of_batch)
         assert h.spin_until(lambda: broken.failure is not None, 60.0)
         failed_t = broken.failure.t
         assert h.spin_until(lambda: min(fleet.well(ns).sim.t for ns in (NS[0], NS[2])) >= failed_t + 6.0
@@ -112,6 +124,7 @@ def test_a_failing_well_reports_it_and_stops_publishing_while_the_others_go_on()
         assert "parted_rod" in p.active_faults() and fleet.well(NS[2]).failure is None
         # A reset brings the failed well back: t = 0, stepping and publishing again, its status OK.
         broken.sim.step = original
+        monkeypatch.setattr(SimulationBatch, "step", batch_step)
         h.resume_fleet(fleet)
         assert h.call(Trigger, f"{NS[1]}/reset", Trigger.Request()).success
         before = len(states[NS[1]])

@@ -120,6 +120,10 @@ class SimTimeSchedule:
         self._last = float(k[-1])
         return np.nonzero(k > before)[0]
 
+    def next_time(self) -> float:
+        """A sim time at or before the next sample :meth:`due` picks  [s] (a hair early: never late)."""
+        return (self._last + 1.0 - 1e-6) * self.period
+
     def due(self, t: float) -> bool:
         """One sample at a time: True if the sample at ``t`` is to be published."""
         k = math.floor(t / self.period + 1e-9)

@@ -151,6 +151,36 @@ class HarmonicUnit:
         """Present strokes per minute of each well."""
         return self.omega * 60.0 / TWO_PI
 
+    # -- units turning as one batch (simulation_batch) ------------------------
+    def batch_key(self) -> tuple:
+        """What units must share to turn as the wells of one unit: stroke, set point, ramps, on or off."""
+        return (self.stroke_length, self.target_spm, self.spm_rate, self.stop_time, self.running)
+
+    def take_wells(self, units) -> None:
+        """Between steps: this unit's wells become the wells of ``units`` (one each, equal ``batch_key``), in order."""
+        first = units[0]
+        self.target_spm, self.spm_rate, self.stop_time, self.running = (
+            first.target_spm, first.spm_rate, first.stop_time, first.running)
+        self.phase = np.concatenate([u.phase for u in units])
+        self.omega = np.concatenate([u.omega for u in units])
+        self._alpha = np.concatenate([u._alpha for u in units])
+        self._t0 = first._t0
+        self._cache = {}
+
+    def give_well(self, w: int, unit, running: bool | None = None) -> None:
+        """Between steps (or after ``begin_step``, before ``end_step``): ``unit`` (one well) takes well w's state.
+
+        ``running`` given: the unit's on/off as it was before this step (a switch-on by ``drive.start_at``
+        the Simulation repeats).
+        """
+        unit.target_spm, unit.spm_rate, unit.stop_time = self.target_spm, self.spm_rate, self.stop_time
+        unit.running = self.running if running is None else running
+        unit.phase = self.phase[w:w + 1].copy()
+        unit.omega = self.omega[w:w + 1].copy()
+        unit._alpha = self._alpha[w:w + 1].copy()
+        unit._t0 = self._t0
+        unit._cache = {}
+
 
 class PrescribedMotion:
     """Any motion given as a function ``t -> (s, ds/dt, d2s/dt2)`` (tests, external streams)."""

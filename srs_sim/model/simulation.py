@@ -111,6 +111,20 @@ class Simulation:
 
     def step(self) -> np.ndarray:
         """Advance every well by one model step; returns the raw log rows (wells, dynamics.row_width)."""
+        row = self.advance()
+        self._log[self._log_len] = row  # append_rows, for one row
+        self._log_len += 1
+        if self._log_len == LOG_BLOCK:
+            self.flush()
+        self.latest = row
+        return row
+
+    def advance(self) -> np.ndarray:
+        """One model step of every well without logging it (``step`` logs it); returns the raw rows.
+
+        A batch of wells (``simulation_batch``) logs the rows itself and
+        hands them on with :meth:`append_rows`.
+        """
         dyn, drive, h, t0 = self.dynamics, self.drive, self.h, self.t
         if self.start_at is not None and t0 >= self.start_at:
             self.set_running(True)
@@ -131,12 +145,23 @@ class Simulation:
         row = dyn.sample(t1, x1, u1, observed, drive.logged_state())
         drive.end_step(t1)
         drive.observe_load(t1, observed.polished_rod_load)
-        self._log[self._log_len] = row
-        self._log_len += 1
-        if self._log_len == LOG_BLOCK:
-            self.flush()
-        self.latest = row
         return row
+
+    def append_rows(self, rows: np.ndarray) -> None:
+        """Log the raw rows (steps, wells, row_width) of consecutive steps just taken, flushing every ``LOG_BLOCK``.
+
+        The blocks handed on are the same however the rows arrive (one step
+        at a time or many): a flush happens when the log is full.
+        """
+        done = 0
+        while done < len(rows):
+            take = min(LOG_BLOCK - self._log_len, len(rows) - done)
+            self._log[self._log_len:self._log_len + take] = rows[done:done + take]
+            self._log_len += take
+            done += take
+            if self._log_len == LOG_BLOCK:
+                self.flush()
+        self.latest = rows[-1].copy()  # rows may be a buffer the caller reuses
 
     def derive(self, raw: np.ndarray) -> np.ndarray:
         """Sample rows (..., SAMPLE_FIELDS + drive state + taper tops) from raw log rows."""

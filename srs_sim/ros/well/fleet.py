@@ -201,6 +201,7 @@ class Fleet:
         values = {"wells": len(self.wells), "running": len(self.wells) - len(failed), "failed": len(failed),
                   "failed_wells": ",".join(failed), "sim_time_min": min(times), "sim_time_max": max(times),
                   "clock_well": self._clock_well.get_namespace() if self._clock_well is not None else "",
+                  "batched_wells": self.stepper.batched_wells,  # of the last tick (field_stepper: batches)
                   **self.profile.snapshot()}
         if self.recording is not None:
             status = self.recording.status()

@@ -167,12 +167,14 @@ class WellNode(Node):
         self.outputs = WellOutputs(self.sim, p, self._emit, clock_on=self._clock_on, stroke_extras=extras,
                                    summary_name=f"{self.get_fully_qualified_name()}: stroke")
         after_step = [self.outputs.after_step]
+        hooks_from = self.outputs.profile_from  # a fleet batches the well with its twins between profiles
         if self.unit_topics is not None:
             after_step.append(self.unit_topics.after_step)
+            hooks_from = None  # the beam unit logs every step: the well steps alone
         if self.stepped is None:
-            self.stepped = self.stepper.add(self.sim, after_step)
+            self.stepped = self.stepper.add(self.sim, after_step, hooks_from)
         else:
-            self.stepped.attach(self.sim, after_step)  # a reset also ends a failure
+            self.stepped.attach(self.sim, after_step, hooks_from)  # a reset also ends a failure
         self._failure_reported = None
 
     def _tick(self) -> None:

@@ -91,6 +91,10 @@ class WellOutputs:
         """True if flushed blocks wait to be published."""
         return bool(self._blocks)
 
+    def profile_from(self) -> float:
+        """The sim time before which :meth:`after_step` does nothing (the next profile's)  [s]."""
+        return self._profile_schedule.next_time()
+
     def after_step(self) -> None:
         """Call after every model step: takes the 10 Hz profile when it is due."""
         if self._profile_schedule.due(self.sim.t):

@@ -1,0 +1,161 @@
+"""Wells of one configuration stepped as one batch: one pass of the compiled kernels over (wells, ...) arrays.
+
+A :class:`~srs_sim.model.simulation.Simulation` of one well costs ~30 us a
+step for a 500-node string, most of it the Python around the kernels (the
+integrator's stages, the pump's outputs, the sample row). Those calls cost
+the same for one well as for twenty, so wells that share everything that
+sets their equations (their parameters, step, time, and their unit's set
+point and on/off: :func:`batch_key`) step together in one
+``Simulation(p, wells=K)``, each kernel looping over the wells inside.
+
+Each well keeps its own Simulation (its node reads it, resets it, changes
+its parameters between ticks): :meth:`SimulationBatch.gather` copies the
+members' states into the batch, :meth:`SimulationBatch.step` advances all,
+:meth:`SimulationBatch.sync` copies the states back and hands each member
+the rows it logged (``Simulation.append_rows``: the same blocks as its own
+steps would have flushed). Between a gather and a sync the members are
+left as they were at the gather (or the last sync).
+
+Bit for bit: the kernels compute each well's row with the arithmetic of a
+one-well run. Where that does not hold by construction, the batch does not
+try: a step in which a well's pump event fires (a valve opens or closes:
+the step is redone in parts per well, ``event_location``) is taken for that
+well alone, by a one-well Simulation (the batch's ``stand_in``) loaded with
+the well's state before the step, exactly as the well's own Simulation
+would take it; its result replaces the well's row. Events come a few
+times a stroke, against a thousand steps.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .dynamics import RodStringDynamics
+from .event_location import any_fired, fired
+from .polished_rod_motion import HarmonicUnit
+from .simulation import Simulation
+from .step_contract import Observation
+
+
+def batch_key(sim: Simulation):
+    """What Simulations must share to step as one batch, or None for one that steps only alone.
+
+    Batchable: one well, the equations of ``RodStringDynamics``, the built-in
+    harmonic unit (a beam unit's motion depends on the well's own load; an
+    external stream is the well's own), and then equal parameters, step,
+    time, pending switch-on and unit state (``HarmonicUnit.batch_key``).
+    """
+    if sim.wells != 1 or type(sim.drive) is not HarmonicUnit or type(sim.dynamics) is not RodStringDynamics:
+        return None
+    return (sim.params, sim.h, sim.t, sim.start_at, sim.drive_spm, sim.integrator.name, sim.drive.batch_key())
+
+
+class SimulationBatch:
+    """The Simulations ``members`` (one well each, equal :func:`batch_key`) stepped as one.
+
+    Parameters
+    ----------
+    members : sequence of Simulation
+    log_steps : int
+        Steps logged between two :meth:`sync` calls at most.
+    """
+
+    def __init__(self, members, log_steps: int):
+        self.members = list(members)
+        first = self.members[0]
+        count = len(self.members)
+        self.engine = Simulation(first.params, wells=count, drive=HarmonicUnit(
+            first.drive.stroke_length, first.params.drive.spm, count))
+        self.stand_in = Simulation(first.params, wells=1, drive=HarmonicUnit(
+            first.drive.stroke_length, first.params.drive.spm, 1))
+        self._rows = np.empty((log_steps, count, self.engine.dynamics.row_width))
+        self._logged = 0
+        self.gather()
+
+    @property
+    def t(self) -> float:
+        return self.engine.t
+
+    @property
+    def x(self) -> np.ndarray:
+        return self.engine.x
+
+    def gather(self) -> None:
+        """The members' present states become the batch's (call before stepping, whenever a member changed)."""
+        members, engine = self.members, self.engine
+        first = members[0]
+        engine.params, engine.t, engine.start_at, engine.drive_spm = first.params, first.t, first.start_at, \
+            first.drive_spm
+        engine.x = np.concatenate([m.x for m in members])
+        engine.dynamics._enter(np.concatenate([m.dynamics.phase for m in members]))
+        engine._observed = Observation(*(np.concatenate(values) for values in zip(*(m._observed for m in members))))
+        engine.latest = np.concatenate([m.latest for m in members])
+        engine.drive.take_wells([m.drive for m in members])
+        self._steps = np.array([m.step_count for m in members])
+        self._events = np.zeros(len(members), dtype=np.int64)
+        self._logged = 0
+
+    def step(self) -> None:
+        """One model step of every member (module docstring: how an event step stays bit for bit)."""
+        engine = self.engine
+        dyn, drive, h, t0 = engine.dynamics, engine.drive, engine.h, engine.t
+        start_at, running = engine.start_at, drive.running  # before this step's switch-on
+        if start_at is not None and t0 >= start_at:
+            engine.set_running(True)
+        t1 = t0 + h
+        drive.begin_step(t0, h)
+        u = drive.motion
+        x0, before = engine.x, engine._observed
+        x1 = engine.integrator.step(dyn.rhs, u, t0, x0, h, dyn.stiff_part())
+        u1 = u(t1)
+        observed = dyn.observe(t1, x1, u1)
+        dyn.constrain(t1, x1, u1)
+        row = dyn.sample(t1, x1, u1, observed, None)
+        if any_fired(before.events, observed.events):
+            phase = dyn.phase.copy()
+            for w in np.nonzero(fired(before.events, observed.events).any(axis=1))[0]:
+                row[w], phase[w] = self._alone(w, t0, start_at, running, x0, before, x1, observed)
+            dyn._enter(phase)
+        engine.t = t1
+        engine.x, engine._observed, engine.latest = x1, observed, row
+        drive.end_step(t1)
+        self._steps += 1
+        self._rows[self._logged] = row
+        self._logged += 1
+
+    def _alone(self, w, t0, start_at, running, x0, before, x1, observed):
+        """Well w's step from t0 taken by the one-well stand-in; its result goes into x1 and observed in place.
+
+        Returns (the well's raw row, its phase after the step).
+        """
+        alone, engine = self.stand_in, self.engine
+        alone.params, alone.t, alone.start_at, alone.drive_spm = engine.params, t0, start_at, engine.drive_spm
+        alone.x = x0[w:w + 1].copy()
+        alone.dynamics._enter(engine.dynamics.phase[w:w + 1].copy())  # not yet moved on
+        alone._observed = Observation(*(value[w:w + 1].copy() for value in before))
+        engine.drive.give_well(w, alone.drive, running)
+        events = alone.event_count
+        row = alone.advance()
+        self._events[w] += alone.event_count - events
+        x1[w] = alone.x[0]
+        for value, own in zip(observed, alone._observed):
+            value[w] = own[0]
+        return row[0], alone.dynamics.phase[0]
+
+    def sync(self) -> None:
+        """Copy the batch's states to the members and hand each the rows logged since the last sync."""
+        engine, rows = self.engine, self._rows[:self._logged]
+        drive, phase, observed = engine.drive, engine.dynamics.phase, engine._observed
+        for w, m in enumerate(self.members):
+            m.t, m.start_at, m.step_count = engine.t, engine.start_at, int(self._steps[w])
+            m.event_count += int(self._events[w])
+            m.x = engine.x[w:w + 1].copy()
+            m.dynamics._enter(phase[w:w + 1].copy())
+            m._observed = Observation(*(value[w:w + 1].copy() for value in observed))
+            drive.give_well(w, m.drive)
+            if len(rows):
+                m.append_rows(rows[:, w:w + 1])
+            else:
+                m.latest = engine.latest[w:w + 1].copy()
+        self._events[:] = 0
+        self._logged = 0
