@@ -3,11 +3,11 @@
 From one run on one core:
 
 1. The offline model: one Simulation alone against N of the same well in one
-   :class:`~srs_sim.field.field_stepper.FieldStepper`, taking turns (A B B
-   A ...), ``WINDOW_STEPS`` steps per well a window, so both go through the
-   same phases of the stroke; CPU time per step per well, the best window of
-   each. Their ratio is ``fleet_speedup_per_well`` (1 while each well is its
-   own Simulation; a batched kernel raises it).
+   :class:`~srs_sim.field.field_stepper.FieldStepper` (twins: they step as
+   one :class:`~srs_sim.model.simulation_batch.SimulationBatch`), taking
+   turns (A B B A ...), ``WINDOW_STEPS`` steps per well a window, so both go
+   through the same phases of the stroke; CPU time per step per well, the
+   best window of each. Their ratio is ``fleet_speedup_per_well``.
 2. The fleet with ROS: N wells of it as a :class:`~srs_sim.ros.well.fleet.Fleet`
    in this process at ``real_time_factor`` 1 and the field's 20 Hz
    publishing, for ``seconds`` of wall time after the wells' first sim
@@ -25,11 +25,12 @@ From one run on one core:
    thread: rclpy's waits and the other callbacks, timers, services,
    ``/diagnostics``), and the process's other threads (DDS).
 
-``executor="events"`` runs the ROS part on rclpy's experimental
-``EventsExecutor`` (C++, Jazzy 7.1) instead of the ``SingleThreadedExecutor``
-every srs_sim process spins: measured here, it takes the executor's share
-from ~15 % of the CPU to ~1 % for four wells (rclpy's Python wait loop
-walks every entity of every node, some fifteen a well, each wait).
+``executor`` is the rclpy executor the ROS part spins on, ``events``
+(rclpy's EventsExecutor, C++, what a fleet spins by default) or ``single``
+(the SingleThreadedExecutor of the single-well processes, ``srs-sim fleet
+--executor single``): measured here, its Python wait loop, which walks every
+entity of every node, some fifteen a well, each wait, took 60 % of the CPU of
+20 wells, the EventsExecutor 3 %.
 """
 
 from __future__ import annotations
@@ -38,13 +39,13 @@ import math
 import time
 
 import rclpy
-from rclpy.executors import SingleThreadedExecutor
 
 from srs_sim.bench.model_bench import one_core
 from srs_sim.field.field_file import FIELD_PUBLISH_RATE, Field, build_well
 from srs_sim.field.field_stepper import FieldStepper
 from srs_sim.model.parameters import WellParameters
 from srs_sim.model.simulation import Simulation
+from srs_sim.ros.common.process import make_executor
 from srs_sim.ros.common.ros_parameters import values_of
 from srs_sim.ros.well.fleet import PHASES, Fleet
 
@@ -98,19 +99,15 @@ def bench_field(params: WellParameters, count: int) -> Field:
     return Field("bench", wells, f"--fleet {count}")
 
 
-EXECUTORS = ("single", "events")
+EXECUTORS = ("events", "single")
 
 
 def ros_costs(params: WellParameters, count: int, seconds: float, domain_id: int | None,
-              executor_kind: str = "single") -> dict:
+              executor_kind: str = "events") -> dict:
     """The fleet at real time in this process: CPU share, slowest achieved factor, the tick profile's shares."""
     context = rclpy.Context()
     rclpy.init(args=["bench_fleet"], context=context, domain_id=domain_id)
-    if executor_kind == "events":
-        from rclpy.experimental import EventsExecutor
-        executor = EventsExecutor(context=context)
-    else:
-        executor = SingleThreadedExecutor(context=context)
+    executor = make_executor(executor_kind, context)
     fleet = None
     try:
         fleet = Fleet(bench_field(params, count), context)
@@ -155,7 +152,7 @@ def _spin(executor, seconds: float) -> None:
 
 
 def bench_fleet(params: WellParameters, count: int, seconds: float = 6.0, *, domain_id: int | None = None,
-                rounds: int = ROUNDS, executor: str = "single") -> dict:
+                rounds: int = ROUNDS, executor: str = "events") -> dict:
     """The JSON object of ``srs-sim bench --fleet N --json`` (module docstring: what each number is).
 
     Returns

@@ -146,7 +146,7 @@ def cmd_bench(args) -> int:
         raise UsageError("--record measures the node recording: use it with --node")
     if args.against is not None and args.vertical:
         raise UsageError("--against and --vertical are two comparisons: allowed is one of them per run")
-    if args.executor != "single" and args.fleet is None:
+    if args.executor != "events" and args.fleet is None:
         raise UsageError(f"--executor {args.executor} chooses the executor of --fleet: use it with --fleet N")
     if args.against is not None:
         if args.fleet is not None:
@@ -287,7 +287,7 @@ def cmd_fleet(args) -> int:
     if args.bag is not None:
         check_bag_folder(args.bag)
     from srs_sim.ros.well.fleet import run_fleet
-    return run_fleet(field, args.bag, program="srs-sim fleet") or 0
+    return run_fleet(field, args.bag, program="srs-sim fleet", executor=args.executor) or 0
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -315,9 +315,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="a field of N copies of the well: the cost of a step alone and in the field, and how many "
                         "wells one core runs at real time with 20 Hz publishing (--seconds: wall seconds at factor 1, "
                         "default 6)")
-    p.add_argument("--executor", choices=("single", "events"), default="single",
-                   help="with --fleet: the rclpy executor of the ROS part: single (SingleThreadedExecutor, what the "
-                        "fleet spins) or events (rclpy's experimental EventsExecutor)")
+    p.add_argument("--executor", choices=("events", "single"), default="events",
+                   help="with --fleet: the rclpy executor of the ROS part: events (EventsExecutor, what a fleet spins "
+                        "by default) or single (SingleThreadedExecutor, srs-sim fleet --executor single)")
     p.add_argument("--against", metavar="REV",
                    help="compare this tree's offline model with git revision REV's in one run, taking turns on "
                         "one core, and print the ratio new/old (--seconds: simulated seconds per window, default 5)")

@@ -19,9 +19,12 @@ from srs_sim.model.parameters import parse_override
 from .field_file import DEFAULT_FIELD_NAME, Field, FieldError, field_yaml, read_field
 from .field_variations import generate_field
 
+EXECUTORS = ("events", "single")  # srs_sim.ros.common.process.make_executor's kinds (no ROS imported here)
+
 
 def add_field_arguments(parser: argparse.ArgumentParser, *, required: bool = True) -> None:
-    """``--config`` or ``--count`` (one of them), ``--seed``, ``--params``, ``--name``, ``--set``, ``--bag``, ``--write-field``."""
+    """``--config`` or ``--count`` (one of them), ``--seed``, ``--params``, ``--name``, ``--set``, ``--bag``,
+    ``--executor``, ``--write-field``."""
     source = parser.add_mutually_exclusive_group(required=required)
     source.add_argument("--config", metavar="FIELD.yaml",
                         help="the field: wells with namespaces, params files and overrides (docs/interface.md)")
@@ -32,6 +35,10 @@ def add_field_arguments(parser: argparse.ArgumentParser, *, required: bool = Tru
     parser.add_argument("--set", action="append", metavar="KEY=VALUE",
                         help="with --count: a parameter of every well (repeatable)")
     parser.add_argument("--bag", metavar="FOLDER", help="record the whole field into one new bag folder")
+    parser.add_argument("--executor", choices=EXECUTORS, default="events",
+                        help="the rclpy executor that spins the wells: events (EventsExecutor, the default: its wait "
+                             "loop is C++) or single (SingleThreadedExecutor, whose Python wait loop costs a "
+                             "fleet of 20 wells about 60 %% of its CPU)")
     parser.add_argument("--write-field", metavar="FILE",
                         help="write the field as FIELD.yaml (- for stdout) and exit without running it")
 

@@ -71,16 +71,36 @@ class NodeHost:
         self.node.destroy_node()
 
 
+EXECUTORS = ("single", "events")
+
+
+def make_executor(kind: str, context):
+    """The rclpy executor ``kind`` names: ``single`` (SingleThreadedExecutor) or ``events``.
+
+    ``events`` is rclpy's EventsExecutor (``rclpy.experimental`` in Jazzy):
+    its wait loop is C++, where SingleThreadedExecutor's Python loop walks
+    every entity of every node at each wait, some fifteen a well (a fleet
+    of 20 wells spent 60 % of its CPU there, ``srs-sim bench --fleet``).
+    """
+    if kind == "events":
+        from rclpy.experimental import EventsExecutor
+        return EventsExecutor(context=context)
+    if kind == "single":
+        return SingleThreadedExecutor(context=context)
+    raise ValueError(f"executor {kind!r}: allowed is one of {', '.join(EXECUTORS)}")
+
+
 def spin_host_until_signal(program: str, argv: list[str], make_host: Callable,
-                           describe: Callable | None = None) -> int:
+                           describe: Callable | None = None, executor_kind: str = "single") -> int:
     """Spin the nodes of a host (one node, or a fleet of wells) in a private context until SIGINT/SIGTERM.
 
     ``make_host(context)`` builds an object with ``nodes`` (spun by one
-    executor), ``get_logger()`` and ``destroy()`` (ends every node and what
-    they write); ``describe(host)`` (optional) is logged once it is up. A
-    ParameterError while building it is one line on stderr and status 2. A
-    stop signal during the start-up unwinds it at once; once the nodes spin,
-    the loop polls the stop flag every ``SIGNAL_POLL`` s (:func:`spin_until_signal`).
+    executor, ``executor_kind``: :func:`make_executor`), ``get_logger()`` and
+    ``destroy()`` (ends every node and what they write); ``describe(host)``
+    (optional) is logged once it is up. A ParameterError while building it
+    is one line on stderr and status 2. A stop signal during the start-up
+    unwinds it at once; once the nodes spin, the loop polls the stop flag
+    every ``SIGNAL_POLL`` s (:func:`spin_until_signal`).
     """
     with stop_signals.handled() as stop:
         context = rclpy.Context()
@@ -89,7 +109,7 @@ def spin_host_until_signal(program: str, argv: list[str], make_host: Callable,
         try:
             # NO: rclpy would replace the handlers that already serve the start-up (stop_signals).
             rclpy.init(args=[program, *argv], context=context, signal_handler_options=SignalHandlerOptions.NO)
-            executor = SingleThreadedExecutor(context=context)
+            executor = make_executor(executor_kind, context)
             host = make_host(context)
             for node in host.nodes:
                 executor.add_node(node)
@@ -106,7 +126,7 @@ def spin_host_until_signal(program: str, argv: list[str], make_host: Callable,
         finally:
             stop.hold()
             if executor is not None:
-                executor.shutdown(timeout_sec=0.5)
+                executor.shutdown(**({"timeout_sec": 0.5} if executor_kind == "single" else {}))
             if host is not None:
                 host.destroy()
             rclpy.try_shutdown(context=context)

@@ -232,15 +232,18 @@ class Fleet:
         self.node.destroy_node()
 
 
-def run_fleet(field: Field, bag=None, ros_args=None, program: str = "fleet_node") -> int:
-    """Run the field until SIGINT/SIGTERM (every bag finished); returns the exit status (2: a refused well or bag)."""
+def run_fleet(field: Field, bag=None, ros_args=None, program: str = "fleet_node", executor: str = "events") -> int:
+    """Run the field until SIGINT/SIGTERM (every bag finished); returns the exit status (2: a refused well or bag).
+
+    ``executor``: the rclpy executor that spins all the nodes (``process.make_executor``).
+    """
     def make(context):
         try:
             return Fleet(field, context, bag=bag)
         except BagError as exc:
             raise ParameterError(f"--bag {bag}: {exc}") from None
 
-    return spin_host_until_signal(program, list(ros_args or []), make, Fleet.describe)
+    return spin_host_until_signal(program, list(ros_args or []), make, Fleet.describe, executor)
 
 
 def main(argv=None) -> int:
@@ -259,7 +262,7 @@ def main(argv=None) -> int:
     except (ParameterError, OSError) as exc:
         print(f"fleet_node: {exc}", file=sys.stderr)
         return 2
-    return run_fleet(field, args.bag, argv[1:])
+    return run_fleet(field, args.bag, argv[1:], executor=args.executor)
 
 
 if __name__ == "__main__":  # python -m runs as the console script: the stop handlers first
