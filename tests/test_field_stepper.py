@@ -196,18 +196,52 @@ def test_twin_wells_step_as_one_batch_and_each_ends_where_it_would_alone():
         assert [s.number for s in sim.trackers[0].strokes] == [s.number for s in alone_sim.trackers[0].strokes]
 
 
-def test_wells_differing_in_unit_state_parameters_or_limit_step_apart():
+def test_wells_differing_in_their_string_time_or_limit_step_apart():
     p = well_62_39(**FAST)
     sims = [Simulation(p) for _ in range(5)]
-    sims[1].set_running(False)  # its unit stopped
-    sims[2].update_parameters(p.with_values({"faults.parted_rod_depth": 300.0}))  # a fault set at run time
+    sims[1].set_running(False)  # its unit stopped: a batch's unit has an on/off per well
+    sims[2].update_parameters(p.with_values({"faults.parted_rod_depth": 300.0}))  # another string now
     stepper = FieldStepper()
     for sim in sims:
         stepper.add(sim)
     assert stepper.advance([10, 10, 10, 10, 7], NEVER) == [10, 10, 10, 10, 7]
-    assert stepper.batched_wells == 2  # only wells 0 and 3 share everything (the fifth had another limit)
+    assert stepper.batched_wells == 3  # 0, 1 and 3 (the fifth had another limit)
     assert stepper.advance([10, 10, 10, 10, 10], NEVER) == [10] * 5
-    assert stepper.batched_wells == 2  # 0 and 3 again; the fifth is 3 steps behind them, at another time
+    assert stepper.batched_wells == 3  # the same; the fifth is 3 steps behind them, at another time
+    other = Simulation(well_62_39(rod_string__element_length=20.0))  # another element count and step
+    stepper.add(other)
+    assert stepper.advance([10] * 6, NEVER) == [10] * 6 and stepper.batched_wells == 3
+
+
+def test_wells_differing_in_speed_start_level_inflow_and_pump_faults_step_as_one_batch_bit_for_bit():
+    p = pump_off_demo(rod_string__element_length=20.0)
+    variants = [{}, {"drive.spm": 7.3, "well.dynamic_fluid_level": p.well.dynamic_fluid_level - 150.0},
+                {"drive.start_at": 1.3, "reservoir.productivity_index": 3 * p.reservoir.productivity_index,
+                 "faults.traveling_valve_leak_area": 2e-7},
+                {"faults.pump_tagging": True, "tubing.anchored": not p.tubing.anchored,
+                 "faults.standing_valve_leak_area": 1e-7, "wellhead.casing_pressure": 2e5}]
+    params = [p.with_values(v) for v in variants]
+    field, reference = [Simulation(q) for q in params], [Simulation(q) for q in params]
+    stepper = FieldStepper()
+    for sim in field:
+        stepper.add(sim)
+    got = [blocks_of(sim) for sim in field]
+    want = [blocks_of(sim) for sim in reference]
+    for _ in range(40):
+        stepper.advance([250] * 4, NEVER)
+        assert stepper.batched_wells == 4
+    for sim in reference:
+        for _ in range(40 * 250):
+            sim.step()
+    for sim, alone_sim, g, w in zip(field, reference, got, want):
+        sim.flush()
+        alone_sim.flush()
+        assert sim.event_count == alone_sim.event_count > 4
+        np.testing.assert_array_equal(sim.x, alone_sim.x)  # bit for bit
+        np.testing.assert_array_equal(np.concatenate(g), np.concatenate(w))
+        assert sim.start_at is None and sim.drive.running
+    loads = [np.concatenate(w)[:, 0, COLUMN["polished_rod_load"]] for w in want]
+    assert len({float(np.max(load)) for load in loads}) == 4  # four different wells, not four copies
 
 
 def test_an_error_in_a_batch_step_fails_only_the_well_at_fault(monkeypatch):
@@ -241,3 +275,14 @@ def test_an_error_in_a_batch_step_fails_only_the_well_at_fault(monkeypatch):
     for sim, alone_sim in zip(sims[::2], reference[::2]):
         assert sim.step_count == 150
         np.testing.assert_array_equal(sim.x, alone_sim.x)
+
+
+def test_wells_that_differ_only_outside_the_step_are_twins():
+    p = well_62_39(**FAST)
+    named = [p.with_values({"well.name": f"pad_4_{k}", "publish_rate": 5.0 * (k + 1), "record.enabled": k == 1})
+             for k in range(3)]
+    stepper = FieldStepper()
+    for params in named:
+        stepper.add(Simulation(params))
+    assert stepper.advance([20, 20, 20], NEVER) == [20] * 3
+    assert stepper.batched_wells == 3

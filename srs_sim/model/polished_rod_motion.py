@@ -111,6 +111,12 @@ class HarmonicUnit:
     def _acceleration(self, h: float) -> np.ndarray:
         if self.target_spm is None:  # fixed per-well frequencies (frequency sweeps)
             return np.zeros_like(self.omega)
+        if np.ndim(self.running):  # one set point and on/off per well (a batch, take_wells): the same arithmetic
+            nominal = TWO_PI * self.target_spm / 60.0
+            limit = TWO_PI * self.spm_rate / 60.0
+            speeding = np.minimum(np.maximum((nominal - self.omega) / h, -limit), limit)
+            stopping = np.minimum(np.maximum(-self.omega / h, -(nominal / self.stop_time)), 0.0)
+            return np.where(self.running, speeding, stopping)
         nominal = TWO_PI * self.target_spm / 60.0
         if self.running:
             limit = TWO_PI * self.spm_rate / 60.0
@@ -152,15 +158,21 @@ class HarmonicUnit:
         return self.omega * 60.0 / TWO_PI
 
     # -- units turning as one batch (simulation_batch) ------------------------
-    def batch_key(self) -> tuple:
-        """What units must share to turn as the wells of one unit: stroke, set point, ramps, on or off."""
-        return (self.stroke_length, self.target_spm, self.spm_rate, self.stop_time, self.running)
+    def batch_key(self) -> tuple | None:
+        """What units must share to turn as the wells of one unit (their set points and on/off may differ)."""
+        if self.target_spm is None:
+            return None  # fixed per-well frequencies: a sweep's own
+        return (self.stroke_length, self.spm_rate, self.stop_time)
 
     def take_wells(self, units) -> None:
-        """Between steps: this unit's wells become the wells of ``units`` (one each, equal ``batch_key``), in order."""
+        """Between steps: this unit's wells become the wells of ``units`` (one each, equal ``batch_key``), in order.
+
+        Set point and on/off become one per well.
+        """
         first = units[0]
-        self.target_spm, self.spm_rate, self.stop_time, self.running = (
-            first.target_spm, first.spm_rate, first.stop_time, first.running)
+        self.spm_rate, self.stop_time = first.spm_rate, first.stop_time
+        self.target_spm = np.array([u.target_spm for u in units], dtype=float)
+        self.running = np.array([u.running for u in units], dtype=bool)
         self.phase = np.concatenate([u.phase for u in units])
         self.omega = np.concatenate([u.omega for u in units])
         self._alpha = np.concatenate([u._alpha for u in units])
@@ -173,43 +185,11 @@ class HarmonicUnit:
         ``running`` given: the unit's on/off as it was before this step (a switch-on by ``drive.start_at``
         the Simulation repeats).
         """
-        unit.target_spm, unit.spm_rate, unit.stop_time = self.target_spm, self.spm_rate, self.stop_time
-        unit.running = self.running if running is None else running
+        unit.spm_rate, unit.stop_time = self.spm_rate, self.stop_time
+        unit.target_spm = float(self.target_spm[w])
+        unit.running = bool(self.running[w] if running is None else running)
         unit.phase = self.phase[w:w + 1].copy()
         unit.omega = self.omega[w:w + 1].copy()
         unit._alpha = self._alpha[w:w + 1].copy()
         unit._t0 = self._t0
         unit._cache = {}
-
-
-class PrescribedMotion:
-    """Any motion given as a function ``t -> (s, ds/dt, d2s/dt2)`` (tests, external streams)."""
-
-    def __init__(self, fn: Callable, wells: int = 1):
-        self.fn = fn
-        self.wells = wells
-
-    def reset(self) -> None:
-        """A function of time has no state."""
-
-    def begin_step(self, t0: float, h: float) -> None:
-        """The motion is known at every time."""
-
-    def motion(self, t) -> Motion:
-        s, v, a = self.fn(t)
-        shape = np.shape(t) if np.ndim(t) else (self.wells,)
-        return (np.broadcast_to(np.asarray(s, float), shape), np.broadcast_to(np.asarray(v, float), shape),
-                np.broadcast_to(np.asarray(a, float), shape))
-
-    def end_step(self, t1: float) -> None:
-        """Nothing to commit."""
-
-    def observe_load(self, t1: float, polished_rod_load) -> None:
-        """A prescribed motion does not depend on the load."""
-
-    def set_spm(self, spm: float) -> None:
-        """A prescribed motion has no stroke-rate set point."""
-
-    def logged_state(self) -> None:
-        """A function of time has no state to log."""
-        return None

@@ -268,10 +268,14 @@ def _chamber_flows(x, w, phase, c, ts, tx, tf, tl, sv, tv):
 
 
 @njit(cache=True)
-def chamber_rhs(x, phase, c, ts, tx, tf, tl, sv, tv, bottom_force, dx):
-    """Liquid load on the string (Eq. 21 + friction) into bottom_force, pump-state rates into dx."""
-    n = int(c[N_NODES])
+def chamber_rhs(x, phase, constants, ts, tx, tf, tl, sv, tv, bottom_force, dx):
+    """Liquid load on the string (Eq. 21 + friction) into bottom_force, pump-state rates into dx.
+
+    ``constants`` (rows, CONSTANT_NAMES + column): one row per well, or one for all (ChamberPump.well_constants).
+    """
+    n = int(constants[0, N_NODES])
     for w in range(x.shape[0]):
+        c = constants[w if constants.shape[0] > 1 else 0]  # one row: every well's
         pressure, friction, leakage, flow, book, z, p_line, tag, from_tubing, lift_rate, ball_acceleration = (
             _chamber_flows(x, w, phase[w], c, ts, tx, tf, tl, sv, tv))
         bottom_force[w] = (c[PLUNGER_AREA] * (c[DISCHARGE_PRESSURE] - pressure) - c[ROD_AREA] * c[DISCHARGE_PRESSURE]
@@ -319,10 +323,11 @@ def chamber_rhs(x, phase, c, ts, tx, tf, tl, sv, tv, bottom_force, dx):
 
 
 @njit(cache=True)
-def chamber_outputs(x, phase, c, ts, tx, tf, tl, sv, tv, bottom_force, pressure, events, intake, level):
+def chamber_outputs(x, phase, constants, ts, tx, tf, tl, sv, tv, bottom_force, pressure, events, intake, level):
     """Load, plunger-side pressure, intake pressure, fluid level depth and event values (fire on a rising zero crossing)."""
-    n = int(c[N_NODES])
+    n = int(constants[0, N_NODES])
     for w in range(x.shape[0]):
+        c = constants[w if constants.shape[0] > 1 else 0]  # one row: every well's
         level[w] = c[PUMP_TVD] - column_height(x[w, 2 * n + 5], c)
         p, friction, leakage, flow, book, z, p_line, tag, _, _, _ = _chamber_flows(x, w, phase[w], c, ts, tx, tf, tl,
                                                                                   sv, tv)
@@ -342,7 +347,7 @@ def chamber_outputs(x, phase, c, ts, tx, tf, tl, sv, tv, bottom_force, pressure,
 
 
 @njit(cache=True)
-def chamber_equalize(x, opened, phase, c, sv, tv):
+def chamber_equalize(x, opened, phase, constants, sv, tv):
     """A valve that just opened equalizes the chamber with its line at once, and its ball floats.
 
     The event is located to within the step's interpolation error, so the
@@ -353,10 +358,11 @@ def chamber_equalize(x, opened, phase, c, sv, tv):
     up (``ball_valve.floating_lift``), at rest: its lift-off from the seat,
     over in a fraction of a millisecond, is not resolved.
     """
-    n = int(c[N_NODES])
+    n = int(constants[0, N_NODES])
     for w in range(x.shape[0]):
         if not opened[w]:
             continue
+        c = constants[w if constants.shape[0] > 1 else 0]  # one row: every well's
         v_up = -x[w, 2 * n - 1]
         if phase[w] == INTAKE:
             x[w, 2 * n + SV_LIFT] = floating_lift(c[PLUNGER_AREA] * v_up, sv)
@@ -442,6 +448,10 @@ class ChamberPump:
         self.constants[len(CONSTANT_NAMES):] = np.concatenate((lengths, heights))
         self.constants[N_NODES] = geometry.node_count
         self.constants[PLUNGER_REFERENCE] = plunger_reference
+        # What the kernels take: one row of constants per well. Every well here has these (a view: apply and
+        # set_plunger_reference reach it); a batch of wells that differ in their level, inflow or pump faults
+        # (simulation_batch) gives each its own row.
+        self.well_constants = self.constants[None, :]
         self.apply(p)
 
     def apply(self, p: WellParameters) -> None:
@@ -530,7 +540,7 @@ class ChamberPump:
         return np.zeros(np.shape(phase))
 
     def rhs(self, x, phase, bottom_force, dx) -> None:
-        chamber_rhs(x, phase, self.constants, *self.clearance.table, self.standing_ball, self.traveling_ball,
+        chamber_rhs(x, phase, self.well_constants, *self.clearance.table, self.standing_ball, self.traveling_ball,
                     bottom_force, dx)
 
     def outputs(self, phase, x, hold_force):
@@ -539,7 +549,7 @@ class ChamberPump:
         wells = x.shape[0]
         force, pressure, events = np.empty(wells), np.empty(wells), np.empty((wells, 2))
         intake, level = np.empty(wells), np.empty(wells)
-        chamber_outputs(x, phase, self.constants, *self.clearance.table, self.standing_ball, self.traveling_ball,
+        chamber_outputs(x, phase, self.well_constants, *self.clearance.table, self.standing_ball, self.traveling_ball,
                         force, pressure, events, intake, level)
         return force, pressure, events, intake, level
 
@@ -554,7 +564,7 @@ class ChamberPump:
         """Equalize chambers whose valve just opened (see chamber_equalize); a ball that landed rests on its seat."""
         opened = (old_phase == CLOSED) & (new_phase != CLOSED)
         if opened.any():
-            chamber_equalize(x, opened, new_phase, self.constants, self.standing_ball, self.traveling_ball)
+            chamber_equalize(x, opened, new_phase, self.well_constants, self.standing_ball, self.traveling_ball)
         closed = (old_phase != CLOSED) & (new_phase == CLOSED)
         if closed.any():
             first = int(self.constants[N_NODES]) * 2 + SV_LIFT

@@ -32,9 +32,46 @@ import numpy as np
 
 from .dynamics import RodStringDynamics
 from .event_location import any_fired, fired
+from .parameters import WellParameters, parameter_specs
 from .polished_rod_motion import HarmonicUnit
+from .pump_chamber import ChamberPump
 from .simulation import Simulation
 from .step_contract import Observation
+
+
+# Parameters the step of a harmonic-unit well never reads (its node's, its outputs', its stroke trackers' (each
+# member keeps its own) and the beam unit's): wells that differ only in them are twins.
+OUTSIDE_THE_STEP = frozenset(
+    ("well.name", "drive.command_timeout", "record.enabled", "record.path", "record.topics", "publish_rate",
+     "real_time_factor", "publish_clock", "rod_string.section_tensile_strengths", "rod_string.service_factor",
+     "numerics.steady_state_tolerance")
+    + tuple(name for name in parameter_specs() if name.startswith("unit.")))
+# Parameters that may differ from well to well of a batch of chamber pumps in vertical wells: the unit's set
+# point and start (the batch's unit has one per well) and what enters the step only through the chamber's row
+# of constants (ChamberPump.well_constants: one row per well). In a deviated well the level also sets the
+# rod-tubing drag's load bound (RodStringDynamics), so there they must agree.
+PER_WELL = frozenset(
+    ("drive.spm", "drive.start_at", "well.dynamic_fluid_level", "wellhead.casing_pressure", "reservoir.inflow",
+     "reservoir.pressure", "reservoir.productivity_index", "reservoir.mid_perforation_depth", "tubing.anchored",
+     "faults.traveling_valve_leak_area", "faults.standing_valve_leak_area", "faults.gas_slug_ratio",
+     "faults.pump_tagging"))
+_STEP_PARAMETERS = tuple(name for name in parameter_specs() if name not in OUTSIDE_THE_STEP)
+_SHARED_PARAMETERS = tuple(name for name in _STEP_PARAMETERS if name not in PER_WELL)
+_keys: dict[tuple, tuple] = {}  # (id(params), per_well) -> (params, the values of the parameters compared)
+
+
+def step_parameters(params: WellParameters, per_well: bool = False) -> tuple:
+    """The values of every parameter the step reads (not those ``OUTSIDE_THE_STEP``), cached per parameter set.
+
+    ``per_well``: without the ``PER_WELL`` ones.
+    """
+    cached = _keys.get((id(params), per_well))
+    if cached is None or cached[0] is not params:
+        if len(_keys) > 4096:
+            _keys.clear()
+        names = _SHARED_PARAMETERS if per_well else _STEP_PARAMETERS
+        cached = _keys[(id(params), per_well)] = (params, tuple(params.get(name) for name in names))
+    return cached[1]
 
 
 def batch_key(sim: Simulation):
@@ -42,12 +79,18 @@ def batch_key(sim: Simulation):
 
     Batchable: one well, the equations of ``RodStringDynamics``, the built-in
     harmonic unit (a beam unit's motion depends on the well's own load; an
-    external stream is the well's own), and then equal parameters, step,
-    time, pending switch-on and unit state (``HarmonicUnit.batch_key``).
+    external stream is the well's own), and then equal parameters of the
+    step (:func:`step_parameters`; a chamber pump in a vertical well: but
+    those ``PER_WELL``), step, time and unit (``HarmonicUnit.batch_key``:
+    not its set point, start or on/off).
     """
     if sim.wells != 1 or type(sim.drive) is not HarmonicUnit or type(sim.dynamics) is not RodStringDynamics:
         return None
-    return (sim.params, sim.h, sim.t, sim.start_at, sim.drive_spm, sim.integrator.name, sim.drive.batch_key())
+    unit = sim.drive.batch_key()
+    if unit is None:
+        return None
+    per_well = type(sim.dynamics.pump) is ChamberPump and not sim.dynamics.tubing_friction.kernel_arguments()[0]
+    return (step_parameters(sim.params, per_well), per_well, sim.h, sim.t, sim.integrator.name, unit)
 
 
 class SimulationBatch:
@@ -84,8 +127,11 @@ class SimulationBatch:
         """The members' present states become the batch's (call before stepping, whenever a member changed)."""
         members, engine = self.members, self.engine
         first = members[0]
-        engine.params, engine.t, engine.start_at, engine.drive_spm = first.params, first.t, first.start_at, \
-            first.drive_spm
+        engine.params, engine.t, engine.start_at, engine.drive_spm = first.params, first.t, None, first.drive_spm
+        self._start_at = np.array([np.inf if m.start_at is None else m.start_at for m in members])
+        pump = engine.dynamics.pump
+        if hasattr(pump, "well_constants"):  # each well its own level, inflow, pump faults (PER_WELL)
+            pump.well_constants = np.concatenate([m.dynamics.pump.well_constants for m in members])
         engine.x = np.concatenate([m.x for m in members])
         engine.dynamics._enter(np.concatenate([m.dynamics.phase for m in members]))
         engine._observed = Observation(*(np.concatenate(values) for values in zip(*(m._observed for m in members))))
@@ -99,9 +145,11 @@ class SimulationBatch:
         """One model step of every member (module docstring: how an event step stays bit for bit)."""
         engine = self.engine
         dyn, drive, h, t0 = engine.dynamics, engine.drive, engine.h, engine.t
-        start_at, running = engine.start_at, drive.running  # before this step's switch-on
-        if start_at is not None and t0 >= start_at:
-            engine.set_running(True)
+        start_at, running = self._start_at, drive.running  # before this step's switch-ons
+        starting = t0 >= start_at  # drive.start_at reached: Simulation.set_running(True), per well
+        if starting.any():
+            drive.running = running | starting
+            self._start_at = np.where(starting, np.inf, start_at)
         t1 = t0 + h
         drive.begin_step(t0, h)
         u = drive.motion
@@ -128,12 +176,15 @@ class SimulationBatch:
 
         Returns (the well's raw row, its phase after the step).
         """
-        alone, engine = self.stand_in, self.engine
-        alone.params, alone.t, alone.start_at, alone.drive_spm = engine.params, t0, start_at, engine.drive_spm
+        alone, engine, member = self.stand_in, self.engine, self.members[w]
+        alone.params, alone.t, alone.drive_spm = member.params, t0, member.drive_spm
+        alone.start_at = None if np.isinf(start_at[w]) else float(start_at[w])
         alone.x = x0[w:w + 1].copy()
         alone.dynamics._enter(engine.dynamics.phase[w:w + 1].copy())  # not yet moved on
         alone._observed = Observation(*(value[w:w + 1].copy() for value in before))
-        engine.drive.give_well(w, alone.drive, running)
+        if hasattr(alone.dynamics.pump, "well_constants"):
+            alone.dynamics.pump.well_constants = member.dynamics.pump.well_constants
+        engine.drive.give_well(w, alone.drive, running[w])
         events = alone.event_count
         row = alone.advance()
         self._events[w] += alone.event_count - events
@@ -147,7 +198,8 @@ class SimulationBatch:
         engine, rows = self.engine, self._rows[:self._logged]
         drive, phase, observed = engine.drive, engine.dynamics.phase, engine._observed
         for w, m in enumerate(self.members):
-            m.t, m.start_at, m.step_count = engine.t, engine.start_at, int(self._steps[w])
+            m.t, m.step_count = engine.t, int(self._steps[w])
+            m.start_at = None if np.isinf(self._start_at[w]) else float(self._start_at[w])
             m.event_count += int(self._events[w])
             m.x = engine.x[w:w + 1].copy()
             m.dynamics._enter(phase[w:w + 1].copy())
