@@ -286,3 +286,24 @@ def test_wells_that_differ_only_outside_the_step_are_twins():
         stepper.add(Simulation(params))
     assert stepper.advance([20, 20, 20], NEVER) == [20] * 3
     assert stepper.batched_wells == 3
+
+
+def test_a_parameter_changed_in_every_well_of_a_batch_reaches_its_equations():
+    p = well_62_39(**FAST)
+    worn = p.with_values({"faults.worn_pump_clearance": 1.5e-4})  # the same for all: still one batch
+    field, reference = [Simulation(p) for _ in range(2)], [Simulation(p) for _ in range(2)]
+    stepper = FieldStepper()
+    for sim in field:
+        stepper.add(sim)
+    assert stepper.advance([300, 300], NEVER) == [300, 300]
+    for sim in reference:
+        for _ in range(300):
+            sim.step()
+    for sim in (*field, *reference):
+        sim.update_parameters(worn)
+    assert stepper.advance([3000, 3000], NEVER) == [3000, 3000] and stepper.batched_wells == 2
+    for sim in reference:
+        for _ in range(3000):
+            sim.step()
+    for sim, alone_sim in zip(field, reference):
+        np.testing.assert_array_equal(sim.x, alone_sim.x)

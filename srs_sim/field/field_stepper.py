@@ -199,14 +199,15 @@ class FieldStepper:
             key = well.batch_key() if self.batch else None
             groups.setdefault(("alone", i) if key is None else (key, limits[i]), []).append(i)
         turns, kept = [], {}
-        for members in groups.values():
+        for (key, _), members in groups.items():
             if len(members) == 1:
                 turns.append((members, None))
                 continue
             wells = [self.wells[i] for i in members]
             ids = tuple(id(w.sim) for w in wells)
             batch = self._batches.get(ids)
-            if batch is None or any(m is not w.sim for m, w in zip(batch.members, wells)):
+            if (batch is None or any(m is not w.sim for m, w in zip(batch.members, wells))
+                    or batch.equations != key[0]):  # other members, or their parameters changed together
                 batch = SimulationBatch([w.sim for w in wells], self.chunk)
             kept[ids] = batch
             turns.append((members, BatchTurn(wells, batch)))

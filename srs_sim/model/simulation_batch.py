@@ -75,7 +75,7 @@ def step_parameters(params: WellParameters, per_well: bool = False) -> tuple:
 
 
 def batch_key(sim: Simulation):
-    """What Simulations must share to step as one batch, or None for one that steps only alone.
+    """What Simulations must share to step as one batch, (equations, time), or None for one that steps only alone.
 
     Batchable: one well, the equations of ``RodStringDynamics``, the built-in
     harmonic unit (a beam unit's motion depends on the well's own load; an
@@ -90,7 +90,7 @@ def batch_key(sim: Simulation):
     if unit is None:
         return None
     per_well = type(sim.dynamics.pump) is ChamberPump and not sim.dynamics.tubing_friction.kernel_arguments()[0]
-    return (step_parameters(sim.params, per_well), per_well, sim.h, sim.t, sim.integrator.name, unit)
+    return (step_parameters(sim.params, per_well), per_well, sim.h, sim.integrator.name, unit), sim.t
 
 
 class SimulationBatch:
@@ -106,6 +106,7 @@ class SimulationBatch:
     def __init__(self, members, log_steps: int):
         self.members = list(members)
         first = self.members[0]
+        self.equations = batch_key(first)[0]  # what the batch was built for (its engine's parameters)
         count = len(self.members)
         self.engine = Simulation(first.params, wells=count, drive=HarmonicUnit(
             first.drive.stroke_length, first.params.drive.spm, count))
