@@ -193,3 +193,36 @@ class HarmonicUnit:
         unit._alpha = self._alpha[w:w + 1].copy()
         unit._t0 = self._t0
         unit._cache = {}
+
+
+class PrescribedMotion:
+    """Any motion given as a function ``t -> (s, ds/dt, d2s/dt2)`` (tests, external streams)."""
+
+    def __init__(self, fn: Callable, wells: int = 1):
+        self.fn = fn
+        self.wells = wells
+
+    def reset(self) -> None:
+        """A function of time has no state."""
+
+    def begin_step(self, t0: float, h: float) -> None:
+        """The motion is known at every time."""
+
+    def motion(self, t) -> Motion:
+        s, v, a = self.fn(t)
+        shape = np.shape(t) if np.ndim(t) else (self.wells,)
+        return (np.broadcast_to(np.asarray(s, float), shape), np.broadcast_to(np.asarray(v, float), shape),
+                np.broadcast_to(np.asarray(a, float), shape))
+
+    def end_step(self, t1: float) -> None:
+        """Nothing to commit."""
+
+    def observe_load(self, t1: float, polished_rod_load) -> None:
+        """A prescribed motion does not depend on the load."""
+
+    def set_spm(self, spm: float) -> None:
+        """A prescribed motion has no stroke-rate set point."""
+
+    def logged_state(self) -> None:
+        """A function of time has no state to log."""
+        return None
