@@ -307,3 +307,26 @@ def test_a_parameter_changed_in_every_well_of_a_batch_reaches_its_equations():
             sim.step()
     for sim, alone_sim in zip(field, reference):
         np.testing.assert_array_equal(sim.x, alone_sim.x)
+
+
+def test_a_hook_that_raises_in_a_batch_stops_its_well_and_the_others_go_on():
+    p = well_62_39(**FAST)
+    sims, reference = [Simulation(p) for _ in range(3)], Simulation(p)
+    stepper = FieldStepper()
+    schedules = [SimTimeSchedule(10.0, 0.0) for _ in sims]
+
+    def profile(k):
+        def hook():
+            if schedules[k].due(sims[k].t) and k == 1 and sims[k].t > 0.25:
+                raise RuntimeError("the profile's message could not be packed")
+        return hook
+
+    wells = [stepper.add(sim, [profile(k)], hooks_from=schedules[k].next_time) for k, sim in enumerate(sims)]
+    done = stepper.advance([600, 600, 600], NEVER)
+    assert wells[1].failure.reason == "RuntimeError: the profile's message could not be packed"
+    assert 0.3 - 2 * sims[1].h <= wells[1].failure.t <= 0.3 + 2 * sims[1].h  # the first profile after 0.25 s
+    assert done[0] == done[2] == 600 and done[1] < 600
+    for _ in range(600):
+        reference.step()
+    for sim in sims[::2]:
+        np.testing.assert_array_equal(sim.x, reference.x)

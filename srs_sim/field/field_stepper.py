@@ -145,9 +145,8 @@ class BatchTurn:
                 if batch.t >= hooks_at:
                     batch.sync()
                     synced = k
-                    for well in wells:
-                        for hook in well.after_step:
-                            hook()
+                    if not self._run_hooks():
+                        return [k] * len(wells)  # one failed in its hooks: the stepper regroups the others
                     hooks_at = min(w.hooks_from() for w in wells)
             if synced < count:
                 batch.sync()
@@ -159,6 +158,18 @@ class BatchTurn:
         for well in wells:
             well.check_finite()
         return [count] * len(wells)
+
+    def _run_hooks(self) -> bool:
+        """Every member's hooks after the step just synced; False if one raised (that member's failure is set)."""
+        ok = True
+        for well in self.wells:
+            try:
+                for hook in well.after_step:
+                    hook()
+            except Exception as exc:  # noqa: BLE001 - one well's error stops that well
+                well.fail(exc)
+                ok = False
+        return ok
 
 
 class FieldStepper:
