@@ -257,12 +257,14 @@ class FieldStepper:
             if batch is not None:
                 self.batched_steps += sum(taken)
             live = [i for i in members if wells[i].failure is None]
-            if len(live) < len(members) and batch is not None:
+            if not live or (limit is not None and done[live[0]] >= limit):
+                pass  # this turn is over
+            elif len(live) < len(members):
                 # A member failed: the others go on, as a batch again if more than one.
-                for members_left, turn in self._regroup(live, limits):
+                for members_left, turn in self._regroup(live):
                     turns.append((members_left, turn))
                     heapq.heappush(heap, (self._time(turns[-1]), len(turns) - 1))
-            elif live and (limit is None or done[members[0]] < limit):
+            else:
                 heapq.heappush(heap, (self._time(turns[k]), k))
             if clock() >= deadline:
                 break
@@ -272,11 +274,10 @@ class FieldStepper:
         members, batch = turn
         return batch.t if batch is not None else self.wells[members[0]].sim.t
 
-    def _regroup(self, live: list[int], limits) -> list:
+    def _regroup(self, live: list[int]) -> list:
+        """The turn of the members of a batch still running after one failed: a batch of them, or one alone."""
         if len(live) == 1:
             return [(live, None)]
-        if not live:
-            return []
         wells = [self.wells[i] for i in live]
         batch = SimulationBatch([w.sim for w in wells], self.chunk)
         self._batches[tuple(id(w.sim) for w in wells)] = batch
