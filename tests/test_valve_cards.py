@@ -101,7 +101,7 @@ def test_polished_rod_work_is_pump_work_friction_and_drag_over_a_steady_stroke()
     def record():
         x = sim.x
         s, sv, _ = sim.drive.motion(sim.t)
-        obs = sim._observed
+        obs = sim.observed
         v = x[0, n:2 * n]
         v_bottom = v[-1]
         power["prl"].append(obs.polished_rod_load[0] * sv[0])

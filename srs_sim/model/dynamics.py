@@ -92,7 +92,7 @@ class RodStringDynamics:
                                            dtype=np.int64)
         self.row_width = row_width(self.taper_top_elements.size)
         self._no_drive_state = (np.zeros((wells, 4)), np.zeros(wells), 0.0, np.zeros(wells, dtype=bool))
-        self._enter(self.pump.initial_phase(wells))
+        self.set_phase(self.pump.initial_phase(wells))
 
     # -- set-up ------------------------------------------------------------
     def reset(self, p: WellParameters) -> np.ndarray:
@@ -101,7 +101,7 @@ class RodStringDynamics:
         x = self.initial_state()
         self.plunger_reference = self.static_displacement(self.pump.static_force())[-1]
         self.pump.set_plunger_reference(self.plunger_reference)
-        self._enter(self.pump.initial_phase(self.wells))
+        self.set_phase(self.pump.initial_phase(self.wells))
         return x
 
     def stiff_part(self) -> StiffPart:
@@ -160,10 +160,10 @@ class RodStringDynamics:
             face = self.geometry.element_area[e] * float(tubing_pressure(p, self.geometry.tvd(depth)))
             self.static_force[e] -= face
             self.static_force[e + 1] += face
-        self._enter(self.phase)
+        self.set_phase(self.phase)
 
     # -- the step ----------------------------------------------------------
-    def _enter(self, phase: np.ndarray) -> None:
+    def set_phase(self, phase: np.ndarray) -> None:
         """Make ``phase`` the pump's phase and fix the constants it implies for the rhs."""
         self.phase = phase
         self._bottom_force = self.pump.step_force(phase)
@@ -196,7 +196,7 @@ class RodStringDynamics:
         new_phase = np.where(hit, self.pump.transition(old_phase, which), old_phase)
         self.pump.after_transition(x, old_phase, new_phase)
         x[:, 2 * self.n - 1] *= (~self.pump.held(new_phase)) | ~hit  # a held plunger stands still
-        self._enter(new_phase)
+        self.set_phase(new_phase)
 
     def constrain(self, t: float, x: np.ndarray, u: Motion) -> None:
         """End of a model step: a rigid top node sits exactly on the polished rod; the pump's contacts hold."""

@@ -42,6 +42,12 @@ class Simulation:
         ``drive.mode`` names (``factories.make_drive``), which with
         ``drive.start_at`` > 0 stands at rest until the first step at or after
         that time switches it on (:meth:`set_running` before then cancels it).
+
+    Between steps the state is ``t``, ``x``, ``observed`` (the dynamics'
+    ``Observation`` at (t, x): the event values the next step starts from),
+    ``latest`` (the last raw rows), the dynamics' ``phase``, the drive's own
+    and the counters; ``simulation_batch`` copies exactly these between a
+    batch and its wells.
     """
 
     def __init__(self, params: WellParameters, wells: int = 1, drive: Drive | None = None):
@@ -76,10 +82,10 @@ class Simulation:
         self.trackers = [StrokeTracker(self.params.drive.stroke_length,
                                        self.params.numerics.steady_state_tolerance) for _ in range(self.wells)]
         u = self.drive.motion(0.0)
-        self._observed = self.dynamics.observe(0.0, self.x, u)
+        self.observed = self.dynamics.observe(0.0, self.x, u)
         self._log = np.empty((LOG_BLOCK, self.wells, self.dynamics.row_width))
         self._log_len = 0
-        self.latest = self.dynamics.sample(0.0, self.x, u, self._observed, self.drive.logged_state())
+        self.latest = self.dynamics.sample(0.0, self.x, u, self.observed, self.drive.logged_state())
 
     @property
     def phase(self) -> np.ndarray:
@@ -102,7 +108,7 @@ class Simulation:
         if params.drive.spm != self.drive_spm:
             self.drive.set_spm(params.drive.spm)
         self.drive_spm = params.drive.spm
-        self._observed = self.dynamics.observe(self.t, self.x, self.drive.motion(self.t))
+        self.observed = self.dynamics.observe(self.t, self.x, self.drive.motion(self.t))
 
     def set_running(self, running: bool) -> None:
         """Switch the unit on or off (``unit/run``) from the next step on; a pending ``drive.start_at`` is cancelled."""
@@ -131,7 +137,7 @@ class Simulation:
         t1 = t0 + h
         drive.begin_step(t0, h)
         u = drive.motion
-        x0, g0 = self.x, self._observed.events
+        x0, g0 = self.x, self.observed.events
         x1 = self.integrator.step(dyn.rhs, u, t0, x0, h, dyn.stiff_part())
         u1 = u(t1)
         observed = dyn.observe(t1, x1, u1)
@@ -141,7 +147,7 @@ class Simulation:
         dyn.constrain(t1, x1, u1)
         self.t = t1
         self.step_count += 1
-        self.x, self._observed = x1, observed
+        self.x, self.observed = x1, observed
         row = dyn.sample(t1, x1, u1, observed, drive.logged_state())
         drive.end_step(t1)
         drive.observe_load(t1, observed.polished_rod_load)

@@ -134,8 +134,8 @@ class SimulationBatch:
         if hasattr(pump, "well_constants"):  # each well its own level, inflow, pump faults (PER_WELL)
             pump.well_constants = np.concatenate([m.dynamics.pump.well_constants for m in members])
         engine.x = np.concatenate([m.x for m in members])
-        engine.dynamics._enter(np.concatenate([m.dynamics.phase for m in members]))
-        engine._observed = Observation(*(np.concatenate(values) for values in zip(*(m._observed for m in members))))
+        engine.dynamics.set_phase(np.concatenate([m.dynamics.phase for m in members]))
+        engine.observed = Observation(*(np.concatenate(values) for values in zip(*(m.observed for m in members))))
         engine.latest = np.concatenate([m.latest for m in members])
         engine.drive.take_wells([m.drive for m in members])
         self._steps = np.array([m.step_count for m in members])
@@ -154,7 +154,7 @@ class SimulationBatch:
         t1 = t0 + h
         drive.begin_step(t0, h)
         u = drive.motion
-        x0, before = engine.x, engine._observed
+        x0, before = engine.x, engine.observed
         x1 = engine.integrator.step(dyn.rhs, u, t0, x0, h, dyn.stiff_part())
         u1 = u(t1)
         observed = dyn.observe(t1, x1, u1)
@@ -164,9 +164,9 @@ class SimulationBatch:
             phase = dyn.phase.copy()
             for w in np.nonzero(fired(before.events, observed.events).any(axis=1))[0]:
                 row[w], phase[w] = self._alone(w, t0, start_at, running, x0, before, x1, observed)
-            dyn._enter(phase)
+            dyn.set_phase(phase)
         engine.t = t1
-        engine.x, engine._observed, engine.latest = x1, observed, row
+        engine.x, engine.observed, engine.latest = x1, observed, row
         drive.end_step(t1)
         self._steps += 1
         self._rows[self._logged] = row
@@ -181,8 +181,8 @@ class SimulationBatch:
         alone.params, alone.t, alone.drive_spm = member.params, t0, member.drive_spm
         alone.start_at = None if np.isinf(start_at[w]) else float(start_at[w])
         alone.x = x0[w:w + 1].copy()
-        alone.dynamics._enter(engine.dynamics.phase[w:w + 1].copy())  # not yet moved on
-        alone._observed = Observation(*(value[w:w + 1].copy() for value in before))
+        alone.dynamics.set_phase(engine.dynamics.phase[w:w + 1].copy())  # not yet moved on
+        alone.observed = Observation(*(value[w:w + 1].copy() for value in before))
         if hasattr(alone.dynamics.pump, "well_constants"):
             alone.dynamics.pump.well_constants = member.dynamics.pump.well_constants
         engine.drive.give_well(w, alone.drive, running[w])
@@ -190,21 +190,21 @@ class SimulationBatch:
         row = alone.advance()
         self._events[w] += alone.event_count - events
         x1[w] = alone.x[0]
-        for value, own in zip(observed, alone._observed):
+        for value, own in zip(observed, alone.observed):
             value[w] = own[0]
         return row[0], alone.dynamics.phase[0]
 
     def sync(self) -> None:
         """Copy the batch's states to the members and hand each the rows logged since the last sync."""
         engine, rows = self.engine, self._rows[:self._logged]
-        drive, phase, observed = engine.drive, engine.dynamics.phase, engine._observed
+        drive, phase, observed = engine.drive, engine.dynamics.phase, engine.observed
         for w, m in enumerate(self.members):
             m.t, m.step_count = engine.t, int(self._steps[w])
             m.start_at = None if np.isinf(self._start_at[w]) else float(self._start_at[w])
             m.event_count += int(self._events[w])
             m.x = engine.x[w:w + 1].copy()
-            m.dynamics._enter(phase[w:w + 1].copy())
-            m._observed = Observation(*(value[w:w + 1].copy() for value in observed))
+            m.dynamics.set_phase(phase[w:w + 1].copy())
+            m.observed = Observation(*(value[w:w + 1].copy() for value in observed))
             drive.give_well(w, m.drive)
             if len(rows):
                 m.append_rows(rows[:, w:w + 1])
