@@ -330,3 +330,25 @@ def test_a_hook_that_raises_in_a_batch_stops_its_well_and_the_others_go_on():
         reference.step()
     for sim in sims[::2]:
         np.testing.assert_array_equal(sim.x, reference.x)
+
+
+@pytest.mark.parametrize("kind", ["ideal pump", "deviated well"])
+def test_where_the_level_sets_more_than_the_chambers_row_twins_batch_with_their_own_speed_but_one_level(kind):
+    if kind == "ideal pump":  # its forces are the level's
+        p = well_62_39(pump__model="ideal", **FAST)
+    else:  # the level sets the rod-tubing drag's load bound
+        p = well_62_39(survey__measured_depths=[0.0, 2000.0], survey__inclinations=[20.0, 20.0],
+                       survey__azimuths=[0.0, 0.0], **FAST)
+    fast = p.with_values({"drive.spm": 5.5, "drive.start_at": 0.2})
+    lower = p.with_values({"well.dynamic_fluid_level": p.well.dynamic_fluid_level + 50.0})
+    field = [Simulation(q) for q in (p, fast, lower)]
+    reference = [Simulation(q) for q in (p, fast, lower)]
+    stepper = FieldStepper()
+    for sim in field:
+        stepper.add(sim)
+    assert stepper.advance([1500] * 3, NEVER) == [1500] * 3
+    assert stepper.batched_wells == 2  # the first two; the third's level is its own
+    for sim, alone_sim in zip(field, reference):
+        for _ in range(1500):
+            alone_sim.step()
+        np.testing.assert_array_equal(sim.x, alone_sim.x)

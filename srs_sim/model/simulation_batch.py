@@ -46,31 +46,37 @@ OUTSIDE_THE_STEP = frozenset(
      "real_time_factor", "publish_clock", "rod_string.section_tensile_strengths", "rod_string.service_factor",
      "numerics.steady_state_tolerance")
     + tuple(name for name in parameter_specs() if name.startswith("unit.")))
-# Parameters that may differ from well to well of a batch of chamber pumps in vertical wells: the unit's set
-# point and start (the batch's unit has one per well) and what enters the step only through the chamber's row
-# of constants (ChamberPump.well_constants: one row per well). In a deviated well the level also sets the
-# rod-tubing drag's load bound (RodStringDynamics), so there they must agree.
-PER_WELL = frozenset(
-    ("drive.spm", "drive.start_at", "well.dynamic_fluid_level", "wellhead.casing_pressure", "reservoir.inflow",
-     "reservoir.pressure", "reservoir.productivity_index", "reservoir.mid_perforation_depth", "tubing.anchored",
+# Parameters that may differ from well to well of a batch: the unit's set point and start (the batch's unit
+# has one per well); with a chamber pump in a vertical well also what enters the step only through the
+# chamber's row of constants (ChamberPump.well_constants: one row per well). An ideal pump's forces are the
+# level's, and in a deviated well the level also sets the rod-tubing drag's load bound (RodStringDynamics):
+# there those must agree.
+PER_WELL_UNIT = frozenset(("drive.spm", "drive.start_at"))
+PER_WELL_CHAMBER = frozenset(
+    ("well.dynamic_fluid_level", "wellhead.casing_pressure", "reservoir.inflow", "reservoir.pressure",
+     "reservoir.productivity_index", "reservoir.mid_perforation_depth", "tubing.anchored",
      "faults.traveling_valve_leak_area", "faults.standing_valve_leak_area", "faults.gas_slug_ratio",
      "faults.pump_tagging"))
 _STEP_PARAMETERS = tuple(name for name in parameter_specs() if name not in OUTSIDE_THE_STEP)
-_SHARED_PARAMETERS = tuple(name for name in _STEP_PARAMETERS if name not in PER_WELL)
-_keys: dict[tuple, tuple] = {}  # (id(params), per_well) -> (params, the values of the parameters compared)
+_COMPARED = {chamber: tuple(name for name in _STEP_PARAMETERS
+                            if name not in PER_WELL_UNIT and not (chamber and name in PER_WELL_CHAMBER))
+             for chamber in (False, True)}
+_keys: dict[tuple, tuple] = {}  # (id(params), chamber) -> (params, the values of the parameters compared)
 
 
-def step_parameters(params: WellParameters, per_well: bool = False) -> tuple:
-    """The values of every parameter the step reads (not those ``OUTSIDE_THE_STEP``), cached per parameter set.
+def step_parameters(params: WellParameters, chamber_rows: bool = False) -> tuple:
+    """The values of the parameters twins share, cached per parameter set.
 
-    ``per_well``: without the ``PER_WELL`` ones.
+    Every parameter the step reads (not those ``OUTSIDE_THE_STEP``) but the
+    unit's ``PER_WELL_UNIT``; with ``chamber_rows`` not those
+    ``PER_WELL_CHAMBER`` either.
     """
-    cached = _keys.get((id(params), per_well))
+    cached = _keys.get((id(params), chamber_rows))
     if cached is None or cached[0] is not params:
         if len(_keys) > 4096:
             _keys.clear()
-        names = _SHARED_PARAMETERS if per_well else _STEP_PARAMETERS
-        cached = _keys[(id(params), per_well)] = (params, tuple(params.get(name) for name in names))
+        values = tuple(params.get(name) for name in _COMPARED[chamber_rows])
+        cached = _keys[(id(params), chamber_rows)] = (params, values)
     return cached[1]
 
 
@@ -80,17 +86,18 @@ def batch_key(sim: Simulation):
     Batchable: one well, the equations of ``RodStringDynamics``, the built-in
     harmonic unit (a beam unit's motion depends on the well's own load; an
     external stream is the well's own), and then equal parameters of the
-    step (:func:`step_parameters`; a chamber pump in a vertical well: but
-    those ``PER_WELL``), step, time and unit (``HarmonicUnit.batch_key``:
-    not its set point, start or on/off).
+    step (:func:`step_parameters`: not the unit's set point and start; with
+    a chamber pump in a vertical well not its level, inflow and pump faults
+    either), step, time and unit (``HarmonicUnit.batch_key``: not its set
+    point or on/off).
     """
     if sim.wells != 1 or type(sim.drive) is not HarmonicUnit or type(sim.dynamics) is not RodStringDynamics:
         return None
     unit = sim.drive.batch_key()
     if unit is None:
         return None
-    per_well = type(sim.dynamics.pump) is ChamberPump and not sim.dynamics.tubing_friction.kernel_arguments()[0]
-    return (step_parameters(sim.params, per_well), per_well, sim.h, sim.integrator.name, unit), sim.t
+    rows = type(sim.dynamics.pump) is ChamberPump and not sim.dynamics.tubing_friction.kernel_arguments()[0]
+    return (step_parameters(sim.params, rows), rows, sim.h, sim.integrator.name, unit), sim.t
 
 
 class SimulationBatch:
@@ -131,7 +138,7 @@ class SimulationBatch:
         engine.params, engine.t, engine.start_at, engine.drive_spm = first.params, first.t, None, first.drive_spm
         self._start_at = np.array([np.inf if m.start_at is None else m.start_at for m in members])
         pump = engine.dynamics.pump
-        if hasattr(pump, "well_constants"):  # each well its own level, inflow, pump faults (PER_WELL)
+        if hasattr(pump, "well_constants"):  # each well its own level, inflow, pump faults (PER_WELL_CHAMBER)
             pump.well_constants = np.concatenate([m.dynamics.pump.well_constants for m in members])
         engine.x = np.concatenate([m.x for m in members])
         engine.dynamics.set_phase(np.concatenate([m.dynamics.phase for m in members]))
