@@ -19,11 +19,13 @@ publish what its Simulation logged. The interface:
   :attr:`SteppedWell.failure` set and is not stepped again until a new
   Simulation is attached; the other wells go on.
 
-Batches: wells that share their configuration, time and unit state
-(``simulation_batch.batch_key``) and this tick's limit step together as one
+Batches: wells that share their equations and time
+(``simulation_batch.batch_key``: their unit's set point, start and on/off,
+and a vertical chamber pump's level, inflow and faults may differ) and this
+tick's limit step together as one
 :class:`~srs_sim.model.simulation_batch.SimulationBatch`, one pass of the
-kernels over all of them (a field of copies of one well: ~3x less CPU a
-well, ``srs-sim bench --fleet``). A well whose hooks must run after every
+kernels over all of them (a field of 20 copies of one well: 3.7x less CPU
+a well, ``srs-sim bench --fleet``). A well whose hooks must run after every
 step (no ``hooks_from``: the beam unit's log) steps alone. A batch
 gathers its members' states at the start of every ``advance`` (a node may
 have reset a well, changed its parameters or stopped its unit between
@@ -233,7 +235,7 @@ class FieldStepper:
         in ``wells`` among equals), so wells of different steps, and a field
         stepped flat out, stay together in sim time. A failed well takes
         none. The clock is read after every turn, so a tick overruns its
-        deadline by at most one chunk of one well.
+        deadline by at most one turn (a chunk of one well, or of one batch).
         """
         wells = self.wells
         if len(limits) != len(wells):
