@@ -23,10 +23,10 @@ FIELDS = ("east", "west")
 WELLS = [f"/{name}/well_{k}" for name in FIELDS for k in (1, 2, 3)]
 
 
-def start(name: str, seed: int, *more):
+def start(name: str, seed: int, *more, count: int = 3):
     env = dict(os.environ, ROS_DOMAIN_ID=str(DOMAIN), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
-    cmd = [sys.executable, "-m", "srs_sim.ros.well.fleet", "--count", "3", "--seed", str(seed), "--name", name,
-           *SHORT, *more]
+    cmd = [sys.executable, "-m", "srs_sim.ros.well.fleet", "--count", str(count), "--seed", str(seed),
+           "--name", name, *SHORT, *more]
     return subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
@@ -45,9 +45,15 @@ def test_two_fleets_share_a_domain_and_their_wells_do_not_cross(tmp_path):
             assert h.spin_until(lambda: all(states.values()) or any(p.poll() is not None for p in procs), 120.0)
             assert all(p.poll() is None for p in procs), [p.communicate() for p in procs]
             assert all(states.values()), [ns for ns in WELLS if not states[ns]]
+            # The graph (who publishes, who subscribes) reaches the probe by DDS discovery, on its own time:
+            # waited for, not assumed complete once the first samples came.
+            def counts(ns):
+                return (h.probe.count_publishers(f"{ns}/polished_rod/state"),
+                        h.probe.count_subscribers(f"{ns}/unit/speed_command"))
+
+            assert h.spin_until(lambda: all(counts(ns) == (1, 1) for ns in WELLS), 30.0), \
+                {ns: counts(ns) for ns in WELLS}
             for ns in WELLS:
-                assert h.probe.count_publishers(f"{ns}/polished_rod/state") == 1, ns
-                assert h.probe.count_subscribers(f"{ns}/unit/speed_command") == 1, ns
                 # Its own parameter service answers with its own well.
                 reply = h.call(GetParameters, f"{ns}/srs_sim/get_parameters", GetParameters.Request(names=["well.name"]))
                 field, _, k = ns[1:].partition("/well_")
@@ -80,3 +86,25 @@ def test_two_fleets_share_a_domain_and_their_wells_do_not_cross(tmp_path):
     names = {t["name"] for t in bag_info(bag)["topics"]}
     assert {f"/east/well_{k}/polished_rod/state" for k in (1, 2, 3)} <= names
     assert not any(n.startswith("/west/") for n in names)
+
+
+def test_a_fleet_of_many_wells_publishes_every_status_from_its_own_two_timers():
+    """Twelve wells: each well's 1 Hz status comes from the fleet's timer, and the EventsExecutor has no
+    complaint (with a timer a well it warned twice a timer past six on one clock)."""
+    proc = start("south", 5, count=12)
+    try:
+        with Harness() as h:
+            diagnostics = h.subscribe(DiagnosticArray, "/diagnostics")
+            names = {f"/south/well_{k:02d}/srs_sim: simulation" for k in range(1, 13)} | {"/south/fleet: field"}
+            assert h.spin_until(lambda: names <= {s.name for m in diagnostics for s in m.status}
+                                or proc.poll() is not None, 120.0)
+            assert proc.poll() is None, proc.communicate()
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=30.0)
+        assert proc.returncode == 0, err
+        assert "Traceback" not in err, err
+        assert "number of timers" not in out + err, out  # the executor prints it on stdout
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()

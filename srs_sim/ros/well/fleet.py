@@ -15,7 +15,9 @@ What the fleet adds:
   messages packed once (the CDR bytes go to DDS and the bags as they are).
 - Its own node ``/<field name>/fleet``, with a ``/diagnostics`` status
   ``/<field name>/fleet: field``: how many wells run, which have stopped,
-  and where the process's time goes (physics, publishing, planning).
+  how many step in batches, and where the process's time goes (physics,
+  publishing, planning). Its 1 Hz timer also publishes every well's own
+  status (the wells have no timers: the process has two in all).
 - ``/clock`` (at a ``real_time_factor`` other than 1) from one well only, the
   first that runs: all wells start at sim time 0 together, so at one factor
   they share the sim time to within a step.
@@ -210,6 +212,8 @@ class Fleet:
         return values
 
     def _publish_diagnostics(self) -> None:
+        for well in self.wells:  # their statuses (a hosted well has no timer of its own)
+            self._isolated(well, well.publish_diagnostics)
         values = self.diagnostic_values()
         t = values["sim_time_min"]
         if values["failed"]:

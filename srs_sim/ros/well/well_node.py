@@ -131,9 +131,11 @@ class WellNode(Node):
         self._achieved = AchievedFactor(self.wall())
         self._resyncs_reported = 0
         if not self.hosted:
+            # A fleet ticks its wells and publishes their statuses from its own two timers: one timer a well
+            # would be dozens on one clock, which rclpy's EventsExecutor warns of, twice a timer.
             self._tick_timer = self.create_timer(TICK_PERIOD, self._tick, clock=self.wall.clock)
-        self._diagnostics_timer = self.create_timer(DIAGNOSTICS_PERIOD, self._publish_diagnostics,
-                                                    clock=self.wall.clock)
+            self._diagnostics_timer = self.create_timer(DIAGNOSTICS_PERIOD, self.publish_diagnostics,
+                                                        clock=self.wall.clock)
         try:
             with stop_signals.deferred():  # a stop signal while the bag opens: it opens whole, then is finished
                 self.recording = recording.NodeRecording(self)  # record.* parameters, the record service
@@ -303,7 +305,8 @@ class WellNode(Node):
         values.update(self.recording.diagnostic_values())
         return values
 
-    def _publish_diagnostics(self) -> None:
+    def publish_diagnostics(self) -> None:
+        """The node's /diagnostics status (every DIAGNOSTICS_PERIOD: its own timer, or its fleet's)."""
         self._achieved.update(self.wall(), self.simulated_time)
         values = self.diagnostic_values()
         behind = self.pacer.resyncs > self._resyncs_reported
