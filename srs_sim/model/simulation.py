@@ -62,6 +62,8 @@ class Simulation:
         # Only a drive made here from the table is held for drive.start_at; a given one is taken as it is.
         self._delayed_start = drive is None and params.drive.start_at > 0.0
         self.listeners = []  # callables receiving each flushed block (steps, wells, fields)
+        # How a step in which an event fired is redone (a batch of wells redoes it well by well: simulation_batch).
+        self.locate_events = step_through_events
         self.drive_spm = params.drive.spm
         self.taper_top_elements = self.dynamics.taper_top_elements  # their forces follow the drive columns
         self._start()
@@ -142,7 +144,7 @@ class Simulation:
         u1 = u(t1)
         observed = dyn.observe(t1, x1, u1)
         if any_fired(g0, observed.events):
-            x1, observed, events = step_through_events(dyn, self.integrator, u, t0, h, x0, g0, x1, observed, u1)
+            x1, observed, events = self.locate_events(dyn, self.integrator, u, t0, h, x0, g0, x1, observed, u1)
             self.event_count += events
         dyn.constrain(t1, x1, u1)
         self.t = t1

@@ -3,10 +3,12 @@
 A :class:`~srs_sim.model.simulation.Simulation` of one well costs ~30 us a
 step for a 500-node string, most of it the Python around the kernels (the
 integrator's stages, the pump's outputs, the sample row). Those calls cost
-the same for one well as for twenty, so wells that share everything that
-sets their equations (their parameters, step, time, and their unit's set
-point and on/off: :func:`batch_key`) step together in one
-``Simulation(p, wells=K)``, each kernel looping over the wells inside.
+the same for one well as for twenty, so wells that share their equations
+and time (:func:`batch_key`: their parameters but the unit's set point,
+start and on/off and a vertical chamber pump's level, inflow and faults,
+which the batch carries per well; their step and time) step together in
+one ``Simulation(p, wells=K)``, the *engine*, each kernel looping over the
+wells inside.
 
 Each well keeps its own Simulation (its node reads it, resets it, changes
 its parameters between ticks): :meth:`SimulationBatch.gather` copies the
@@ -16,14 +18,16 @@ the rows it logged (``Simulation.append_rows``: the same blocks as its own
 steps would have flushed). Between a gather and a sync the members are
 left as they were at the gather (or the last sync).
 
-Bit for bit: the kernels compute each well's row with the arithmetic of a
-one-well run. Where that does not hold by construction, the batch does not
-try: a step in which a well's pump event fires (a valve opens or closes:
-the step is redone in parts per well, ``event_location``) is taken for that
-well alone, by a one-well Simulation (the batch's ``stand_in``) loaded with
-the well's state before the step, exactly as the well's own Simulation
-would take it; its result replaces the well's row. Events come a few
-times a stroke, against a thousand steps.
+Bit for bit: the engine steps with ``Simulation.advance``, the loop every
+well steps with, and its kernels compute each well's row with the
+arithmetic of a one-well run. Where that does not hold by construction,
+the batch does not try: a step in which a well's pump event fires (a valve
+opens or closes: the step is redone in parts per well, ``event_location``)
+is taken for that well alone (the engine's ``locate_events``), by a
+one-well Simulation (the batch's ``stand_in``) loaded with the well's state
+before the step, exactly as the well's own Simulation would take it; its
+result replaces the well's row. Events come a few times a stroke, against
+a thousand steps.
 """
 
 from __future__ import annotations
@@ -31,7 +35,7 @@ from __future__ import annotations
 import numpy as np
 
 from .dynamics import RodStringDynamics
-from .event_location import any_fired, fired
+from .event_location import fired
 from .parameters import WellParameters, parameter_specs
 from .polished_rod_motion import HarmonicUnit
 from .pump_chamber import ChamberPump
@@ -119,6 +123,7 @@ class SimulationBatch:
             first.drive.stroke_length, first.params.drive.spm, count))
         self.stand_in = Simulation(first.params, wells=1, drive=HarmonicUnit(
             first.drive.stroke_length, first.params.drive.spm, 1))
+        self.engine.locate_events = self._events_alone
         self._rows = np.empty((log_steps, count, self.engine.dynamics.row_width))
         self._logged = 0
         self.gather()
@@ -150,56 +155,54 @@ class SimulationBatch:
         self._logged = 0
 
     def step(self) -> None:
-        """One model step of every member (module docstring: how an event step stays bit for bit)."""
+        """One model step of every member: the engine's ``advance`` (module docstring: how an event step
+        stays bit for bit)."""
         engine = self.engine
-        dyn, drive, h, t0 = engine.dynamics, engine.drive, engine.h, engine.t
-        start_at, running = self._start_at, drive.running  # before this step's switch-ons
-        starting = t0 >= start_at  # drive.start_at reached: Simulation.set_running(True), per well
+        drive, start_at = engine.drive, self._start_at
+        self._before = (start_at, drive.running)  # the units before this step's switch-ons
+        starting = engine.t >= start_at  # drive.start_at reached: Simulation.set_running(True), per well
         if starting.any():
-            drive.running = running | starting
+            drive.running = drive.running | starting
             self._start_at = np.where(starting, np.inf, start_at)
-        t1 = t0 + h
-        drive.begin_step(t0, h)
-        u = drive.motion
-        x0, before = engine.x, engine.observed
-        x1 = engine.integrator.step(dyn.rhs, u, t0, x0, h, dyn.stiff_part())
-        u1 = u(t1)
-        observed = dyn.observe(t1, x1, u1)
-        dyn.constrain(t1, x1, u1)
-        row = dyn.sample(t1, x1, u1, observed, None)
-        if any_fired(before.events, observed.events):
-            phase = dyn.phase.copy()
-            for w in np.nonzero(fired(before.events, observed.events).any(axis=1))[0]:
-                row[w], phase[w] = self._alone(w, t0, start_at, running, x0, before, x1, observed)
-            dyn.set_phase(phase)
-        engine.t = t1
-        engine.x, engine.observed, engine.latest = x1, observed, row
-        drive.end_step(t1)
+        row = engine.advance()
         self._steps += 1
         self._rows[self._logged] = row
         self._logged += 1
 
-    def _alone(self, w, t0, start_at, running, x0, before, x1, observed):
-        """Well w's step from t0 taken by the one-well stand-in; its result goes into x1 and observed in place.
+    def _events_alone(self, dynamics, integrator, u, t0, h, x0, g0, x1, observed, u1):
+        """The engine's ``locate_events``: each well whose event fired takes the step alone, on the stand-in.
 
-        Returns (the well's raw row, its phase after the step).
+        Its state and observation replace the well's rows of x1 and observed
+        (in place), its phase the well's; the other wells keep the step taken
+        without events, as alone. Returns (x1, observed, events).
         """
+        phase = dynamics.phase.copy()
+        count = 0
+        for w in np.nonzero(fired(g0, observed.events).any(axis=1))[0]:
+            phase[w], events = self._alone(w, t0, x0, x1, observed)
+            count += events
+        dynamics.set_phase(phase)
+        return x1, observed, count
+
+    def _alone(self, w, t0, x0, x1, observed):
+        """Well w's step from t0 on the one-well stand-in, its result into x1 and observed; (phase, events)."""
         alone, engine, member = self.stand_in, self.engine, self.members[w]
+        start_at, running = self._before
         alone.params, alone.t, alone.drive_spm = member.params, t0, member.drive_spm
         alone.start_at = None if np.isinf(start_at[w]) else float(start_at[w])
         alone.x = x0[w:w + 1].copy()
         alone.dynamics.set_phase(engine.dynamics.phase[w:w + 1].copy())  # not yet moved on
-        alone.observed = Observation(*(value[w:w + 1].copy() for value in before))
+        alone.observed = Observation(*(value[w:w + 1].copy() for value in engine.observed))  # the step's start
         if hasattr(alone.dynamics.pump, "well_constants"):
             alone.dynamics.pump.well_constants = member.dynamics.pump.well_constants
         engine.drive.give_well(w, alone.drive, running[w])
         events = alone.event_count
-        row = alone.advance()
+        alone.advance()
         self._events[w] += alone.event_count - events
         x1[w] = alone.x[0]
         for value, own in zip(observed, alone.observed):
             value[w] = own[0]
-        return row[0], alone.dynamics.phase[0]
+        return alone.dynamics.phase[0], alone.event_count - events
 
     def sync(self) -> None:
         """Copy the batch's states to the members and hand each the rows logged since the last sync."""
