@@ -130,30 +130,48 @@ def read_card(path: str, spm: float | None = None, drive_spm: float | None = Non
             if not math.isfinite(value):
                 raise CardError(f"{path}: line {line}: {rows[0][i].strip()} = {row[i].strip()} is not finite")
             data[quantity].append(value * factor)
-    count = len(rows) - 1
-    if count < MIN_POINTS:
-        raise CardError(f"{path}: {count} points: a card needs at least {MIN_POINTS}")
     position = np.asarray(data["position"])
     load = np.asarray(data["load"])
     time = np.asarray(data["t"]) if "t" in data else None
+    return checked_card(position, load, path, spm, drive_spm, time)
+
+
+def checked_card(position: np.ndarray, load: np.ndarray, source: str, spm: float | None = None,
+                 drive_spm: float | None = None, time: np.ndarray | None = None) -> MeasuredCard:
+    """A MeasuredCard of samples read from ``source`` (a CSV, or a bag's stroke), checked as ``read_card`` says.
+
+    Raises
+    ------
+    CardError
+        Fewer than 50 points, a non-finite value, times not increasing, no
+        SPM, an SPM off the params file's, a position that does not move, a
+        card that is not closed.
+    """
+    count = len(load)
+    if count < MIN_POINTS:
+        raise CardError(f"{source}: {count} points: a card needs at least {MIN_POINTS}")
+    for name, values in (("position", position), ("load", load)):
+        if not np.all(np.isfinite(values)):
+            bad = int(np.nonzero(~np.isfinite(values))[0][0])
+            raise CardError(f"{source}: sample {bad + 1}: {name} = {values[bad]} is not finite")
     if time is not None and not np.all(np.diff(time) > 0):
         bad = int(np.nonzero(np.diff(time) <= 0)[0][0]) + 3
-        raise CardError(f"{path}: line {bad}: t_s does not increase: the samples must be in time order")
+        raise CardError(f"{source}: line {bad}: t_s does not increase: the samples must be in time order")
     if not np.ptp(position) > 0:
-        raise CardError(f"{path}: the position does not move: not a card")
+        raise CardError(f"{source}: the position does not move: not a card")
     if not is_closed(position, load):
-        raise CardError(f"{path}: the card is not closed: its last sample does not come back to the first "
+        raise CardError(f"{source}: the card is not closed: its last sample does not come back to the first "
                         "(one whole stroke is needed, the last sample the first of the next stroke)")
     if spm is None:
         if time is None:
-            raise CardError(f"{path}: no t_s column: give the card's strokes per minute with --spm")
+            raise CardError(f"{source}: no t_s column: give the card's strokes per minute with --spm")
         spm = 60.0 / float(time[-1] - time[0])
     elif not (math.isfinite(spm) and spm > 0):
         raise CardError(f"--spm {spm}: allowed is a number of strokes per minute > 0")
     if drive_spm is not None and abs(spm - drive_spm) > SPM_TOLERANCE * drive_spm:
-        raise CardError(f"{path}: the card's {spm:.4g} SPM differs from the params file's drive.spm = "
+        raise CardError(f"{source}: the card's {spm:.4g} SPM differs from the params file's drive.spm = "
                         f"{drive_spm:.4g} by more than {SPM_TOLERANCE * 100:.0f} %: set drive.spm to the card's")
-    return MeasuredCard(position - position.min(), load, float(spm), path, time)
+    return MeasuredCard(position - position.min(), load, float(spm), source, time)
 
 
 def write_card(path: str, position: np.ndarray, load: np.ndarray, time: np.ndarray | None = None) -> None:

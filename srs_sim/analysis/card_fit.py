@@ -21,6 +21,12 @@ sets the string's retardation time, one per batch (``batch_key``), so the
 damping's candidate could not share a batch with the others; with two
 physical parameters that leaves nothing to batch.
 
+The result is the fitted well as FITTED.yaml holds it (the values rounded
+to its digits) run once more from its initial state, as a node started on
+that file runs it: its card at the stroke it settles (``fitted_stroke``) is
+the fit's physical card, point for point what the node publishes as that
+stroke, and its residual is the one reported.
+
 The 1-sigma of each unknown is from the Jacobian at the optimum and the
 residual variance, s^2 (J^T J)^-1 with s^2 = |r|^2 / (m - p); parameters the
 card cannot tell apart (a near-singular J^T J, or a correlation above
@@ -37,11 +43,13 @@ import numpy as np
 
 from srs_sim.model.parameters.parameter_declaration import ParameterError
 from srs_sim.model.parameters.table import WellParameters, parameter_specs
+from srs_sim.model.rods.survey import survey_of
 from srs_sim.model.well.simulation_batch import OUTSIDE_THE_STEP
 
 from .card_compare import branch_loads, grid_points, position_grid
 from .card_file import STROKE_TOLERANCE, MeasuredCard
-from .steady_cards import NotSteady, SteadyCards
+from .fitted_params import format_value
+from .steady_cards import NotSteady, SteadyCards, cold_steady_card
 
 DEFAULT_FIT = ("rod_damping.damping_factor", "well.dynamic_fluid_level")
 GAIN, OFFSET = "load_cell.gain", "load_cell.offset"
@@ -94,14 +102,17 @@ class FitResult:
     fitted_values: dict = field(default_factory=dict)  # dotted name -> value for the params file
     measured_range: float = math.nan
     a_priori_card: tuple = ()
-    fitted_card: tuple = ()  # physical model card (position, load), before gain and offset
+    fitted_card: tuple = ()  # physical model card (position above the bottom, load), before gain and offset
+    fitted_stroke: int = 0  # the stroke that card is of, run from the initial state (a node's stroke number)
+    fitted_surface: np.ndarray | None = None  # that stroke's (samples, 2) polished-rod position [m], load [N]
 
     def as_dict(self) -> dict:
         return {"unknowns": [u.__dict__ for u in self.unknowns], "rms_a_priori_percent": self.rms_a_priori * 100,
                 "rms_fitted_percent": self.rms_fitted * 100, "correlations": self.correlations,
                 "singular": self.singular, "condition": self.condition, "evaluations": self.evaluations,
                 "strokes": self.strokes, "seconds": self.seconds, "iterations": self.iterations,
-                "message": self.message, "fitted_values": self.fitted_values, "measured_range": self.measured_range}
+                "message": self.message, "fitted_values": self.fitted_values, "measured_range": self.measured_range,
+                "fitted_stroke": self.fitted_stroke}
 
 
 def uncertainty(J: np.ndarray, r: np.ndarray, names) -> tuple[np.ndarray, list, float]:
@@ -164,13 +175,25 @@ def fit_unknowns(params: WellParameters, names) -> list[Unknown]:
             low = spec.low + (1e-9 * max(1.0, abs(spec.low)) if spec.low_open else 0.0)
             high = spec.high
             if name == "well.dynamic_fluid_level":
-                high = min(high, params.well.pump_depth)  # check_consistency: at most the pump's depth
+                high = min(high, pump_tvd(params))  # the level is a TVD: at most the pump's (survey_of refuses more)
             scale = abs(v) if v != 0.0 else 0.1 * (high - low)
             if not math.isfinite(scale) or scale <= 0.0:
                 scale = 1.0
             unknowns.append(Unknown(name if i is None else f"{name}[{i}]", spec.unit, float(v), low, high, scale,
                                     True))
     return unknowns
+
+
+def pump_tvd(params: WellParameters) -> float:
+    """True vertical depth of the pump [m]: its measured depth in a vertical well, the survey's TVD otherwise."""
+    path = survey_of(params.with_values({"well.dynamic_fluid_level": 0.0}))
+    return float(params.well.pump_depth) if path is None else float(path.tvd(params.well.pump_depth))
+
+
+def as_written(values: dict) -> dict:
+    """The fitted values as FITTED.yaml holds them (``format_value``'s digits): what a node started on it reads."""
+    return {k: (tuple(float(format_value(x)) for x in v) if isinstance(v, tuple) else float(format_value(v)))
+            for k, v in values.items()}
 
 
 def _values(unknowns, z) -> dict:
@@ -290,12 +313,21 @@ def fit_card(params: WellParameters, card: MeasuredCard, names=DEFAULT_FIT, prog
         if solution.active_mask[i] != 0 or np.isclose(z[i], lower[i], rtol=0, atol=1e-9) or \
                 np.isclose(z[i], upper[i], rtol=0, atol=1e-9):
             u.bound_hit = "low" if abs(z[i] - lower[i]) <= abs(z[i] - upper[i]) else "high"
-    fitted_values = _values(physical, z[:count])
-    fitted_card = model(z[:count])[0]
+    # The fitted well as FITTED.yaml will hold it, run from its initial state as a node runs it: its card
+    # (not the warm-started candidate's, which differs by less than the steady tolerance) is the fit's result,
+    # and its residual the one reported.
+    fitted_values = as_written(_values(physical, z[:count]))
+    try:
+        fitted_card = cold_steady_card(params.with_values(fitted_values), tolerance=tolerance)
+    except NotSteady as exc:
+        raise FitError(f"the fitted well: {exc}") from None
+    r = (measured - (z[count] * branch_loads(fitted_card.position, fitted_card.load, grid)
+                     + z[count + 1] * load_range)) / load_range
+    rms = float(np.sqrt(np.mean(r ** 2)))
     result = FitResult(unknowns, rms0, rms, correlated, condition > SINGULAR, condition, cards.evaluations,
                        cards.strokes, time.perf_counter() - started, iterations, solution.message, fitted_values,
                        load_range, (a_priori_card.position, a_priori_card.load),
-                       (fitted_card.position, fitted_card.load))
+                       (fitted_card.position, fitted_card.load), fitted_card.number, fitted_card.surface)
     if rms > MAX_RESIDUAL:
         worst = int(np.argmax(np.abs(r)))
         branch = "upstroke" if worst < len(grid) else "downstroke"

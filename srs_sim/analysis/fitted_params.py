@@ -11,18 +11,23 @@ values, is not written.
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import tempfile
 
 from srs_sim.model.parameters.parameter_declaration import ParameterError
-from srs_sim.model.parameters.table import load_parameters
+from srs_sim.model.parameters.table import load_parameters, parameter_specs
 
 
 def format_value(value) -> str:
     """A parameter's value as YAML: a float with 8 significant digits, a list of them in brackets."""
+    return _formatted(value)
+
+
+def _formatted(value) -> str:
     if isinstance(value, (tuple, list)):
-        return "[" + ", ".join(format_value(v) for v in value) + "]"
+        return "[" + ", ".join(_formatted(v) for v in value) + "]"
     text = f"{float(value):.8g}"
     return text if any(c in text for c in ".en") else text + ".0"
 
@@ -52,8 +57,15 @@ def _find_key(lines, key: str, begin: int, end: int, level: int | None) -> int |
     return None
 
 
-def set_values(text: str, values: dict, notes: dict) -> str:
-    """``text`` (a params file) with the dotted ``values`` set, each line commented with ``notes[name]``."""
+def set_values(text: str, values: dict, notes: dict, literal: bool = False) -> str:
+    """``text`` (a params file) with the dotted ``values`` set, each line commented with ``notes[name]``.
+
+    ``literal``: the values are written exactly (JSON, a flow form of YAML: a float's shortest round trip, a
+    bool, a string, a list), not with ``format_value``'s digits (for the command line's ``--set``).
+    """
+    def format_value(value) -> str:
+        return json.dumps(list(value) if isinstance(value, tuple) else value) if literal else _formatted(value)
+
     lines = text.splitlines()
     roots = [i for i, line in enumerate(lines) if re.match(r"^\s*ros__parameters\s*:", line)]
     if not roots:
@@ -98,18 +110,27 @@ def set_values(text: str, values: dict, notes: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_fitted(params_path: str, out_path: str, values: dict, notes: dict, header: list[str]) -> None:
+def write_fitted(params_path: str, out_path: str, values: dict, notes: dict, header: list[str],
+                 overrides: dict | None = None, well=None) -> None:
     """Write FITTED.yaml: ``params_path`` with ``values`` set (``set_values``) under the ``header`` comment lines.
+
+    ``overrides`` (the command line's ``--set``, dotted name -> value) are
+    written too, exactly, so that the file is the well that was fitted; with
+    ``well`` (a WellParameters) the file must load as exactly that well.
 
     Raises
     ------
     ParameterError
-        The result does not load, or loads other values than ``values``.
+        The result does not load, or loads other values than ``values`` (or another well than ``well``).
     OSError
         The output cannot be written.
     """
     with open(params_path, encoding="utf-8") as stream:
         text = stream.read()
+    overrides = {k: v for k, v in (overrides or {}).items() if k not in values}
+    if overrides:
+        text = set_values(text, overrides, {k: "set on the command line of srs-sim fit" for k in overrides},
+                          literal=True)
     body = "".join(f"# {line}\n" for line in header) + set_values(text, values, notes)
     directory = os.path.dirname(os.path.abspath(out_path))
     fd, tmp = tempfile.mkstemp(prefix=".srs-sim-", suffix=".yaml", dir=directory)
@@ -123,6 +144,9 @@ def write_fitted(params_path: str, out_path: str, values: dict, notes: dict, hea
                 else float(format_value(value))
             if written != expected:
                 raise ParameterError(f"{out_path}: {name} would load as {written!r}, not the fitted {expected!r}")
+        if well is not None and loaded != well:
+            differ = [k for k in sorted(parameter_specs()) if loaded.get(k) != well.get(k)]
+            raise ParameterError(f"{out_path}: would load another well than the one fitted ({', '.join(differ)})")
         os.replace(tmp, out_path)
         tmp = None
     finally:

@@ -44,6 +44,8 @@ class ModelCard:
     period: float
     strokes: int  # strokes run for it
     difference: float  # its last stroke against the one before, relative
+    number: int = 0  # the stroke's number in its Simulation (from a cold start: the node's stroke number)
+    surface: np.ndarray | None = None  # (samples, 2) polished-rod position [m], load [N] as the model gives them
 
 
 class SteadyCards:
@@ -109,4 +111,16 @@ class SteadyCards:
         del self._starts[:-KEPT_STARTS]
         position = stroke.polished_rod_position
         return ModelCard(position - position.min(), stroke.polished_rod_load.copy(), stroke.t - stroke.start,
-                         stroke.duration, run, stroke.difference)
+                         stroke.duration, run, stroke.difference, int(stroke.number), stroke.surface_card().copy())
+
+
+def cold_steady_card(params: WellParameters, tolerance: float = 1e-4, min_strokes: int = 2,
+                     max_strokes: int = 30) -> ModelCard:
+    """The steady card of ``params`` run from its initial state, as ``srs-sim run --params`` runs it.
+
+    The card a fit's warm-started candidates give differs from this one by
+    less than ``tolerance``; this one is what a node started on the same
+    parameters publishes as its stroke ``number`` (same steps, same points).
+    """
+    return SteadyCards(params, {}, tolerance=tolerance, min_strokes=min_strokes, max_strokes=max_strokes).card({})
+

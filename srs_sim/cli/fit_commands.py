@@ -13,15 +13,61 @@ import json
 import os
 import sys
 
-from srs_sim.cli.arguments import UsageError, add_params_arguments, parameters_of, params_path_of
+from srs_sim.cli.arguments import UsageError, add_params_arguments, overrides_of, parameters_of, params_path_of
+
+
+def is_bag(path: str) -> bool:
+    """A recorded bag (a folder, or one .mcap file) rather than a card CSV."""
+    return os.path.isdir(path) or path.endswith(".mcap")
 
 
 def _card(args, params):
     from srs_sim.analysis.card_file import CardError, read_card
     try:
+        if is_bag(args.card):
+            return bag_card(args.card, args.stroke, args.spm, params.drive.spm)
+        if args.stroke is not None:
+            raise UsageError(f"--stroke {args.stroke}: only for a bag; --card {args.card} is a card CSV")
         return read_card(args.card, args.spm, params.drive.spm)
     except CardError as exc:
         raise UsageError(str(exc)) from None
+
+
+def bag_card(path: str, stroke: int | None, spm: float | None, drive_spm: float):
+    """The surface card of stroke ``stroke`` of a recorded bag (its ``cards/surface``), as a measured card.
+
+    Its SPM is ``--spm`` or the stroke's summary's ``spm``. The points are
+    the message's float32, as any reader of the bag gets them.
+
+    Raises
+    ------
+    UsageError
+        No ``--stroke``, a bag that cannot be read, a stroke not in it, a stroke without a surface card or
+        (without ``--spm``) without a summary's SPM; CardError for a card that fails read_card's checks.
+    """
+    from srs_sim.analysis.card_file import checked_card
+    from srs_sim.bag import BagError
+    from srs_sim.bag.strokes import recorded_strokes, select_strokes
+    try:
+        _, strokes = recorded_strokes(path)
+        numbered = [s.number for s in strokes if s.number is not None and s.surface is not None]
+        if stroke is None:
+            span = f"{numbered[0]}..{numbered[-1]}" if numbered else "none"
+            raise UsageError(f"--card {path} is a bag: give the stroke to fit with --stroke N (it has strokes {span})")
+        if not stroke >= 1:
+            raise UsageError(f"--stroke {stroke}: allowed is a stroke number >= 1")
+        chosen = select_strokes(strokes, [stroke])[0]
+    except BagError as exc:
+        raise UsageError(f"--card {path}: {exc}") from None
+    source = f"{path} stroke {stroke}"
+    if chosen.surface is None or not len(chosen.surface):
+        raise UsageError(f"{source}: no cards/surface message for this stroke in the bag")
+    if spm is None:
+        try:
+            spm = float(chosen.summary["spm"])
+        except (KeyError, ValueError):
+            raise UsageError(f"{source}: its stroke/summary gives no spm: give the card's SPM with --spm") from None
+    return checked_card(chosen.surface[:, 0].copy(), chosen.surface[:, 1].copy(), source, spm, drive_spm)
 
 
 def _check_output(option: str, path: str | None) -> None:
@@ -67,6 +113,7 @@ def cmd_fit(args) -> int:
         raise UsageError(str(exc)) from None
     _check_output("--out", args.out)
     _check_output("--plot", args.plot)
+    _check_output("--fitted-card", args.fitted_card)
     card = _card(args, params)
 
     def progress(line: str) -> None:
@@ -89,14 +136,21 @@ def cmd_fit(args) -> int:
     header = [f"Fitted by srs-sim fit to the card {card.source} ({len(card.load)} points, {card.spm:.4g} SPM)",
               f"from {params_path_of(args)}: fitted {', '.join(result.fitted_values)};",
               f"residual RMS {result.rms_fitted * 100:.3f} % of the card's load range (a priori "
-              f"{result.rms_a_priori * 100:.3f} %).",
+              f"{result.rms_a_priori * 100:.3f} %), of this file's card at stroke {result.fitted_stroke} of a run "
+              "from its initial state (srs-sim run --params this file publishes it as that stroke).",
               f"The load cell (not a parameter of the well, not applied here): gain {gain.fitted:.5f} +- "
               f"{gain.sigma:.2g}, offset {offset.fitted:.1f} +- {offset.sigma:.2g} N.",
               "Every other value is the input file's."]
     try:
-        write_fitted(params_path_of(args), args.out, result.fitted_values, notes, header)
+        write_fitted(params_path_of(args), args.out, result.fitted_values, notes, header, overrides_of(args),
+                     params.with_values(result.fitted_values))
     except OSError as exc:
         raise UsageError(f"--out {args.out}: cannot write: {exc.strerror or exc}") from None
+    if args.fitted_card:
+        try:
+            write_model_card(args.fitted_card, result.fitted_surface)
+        except OSError as exc:
+            raise UsageError(f"--fitted-card {args.fitted_card}: cannot write: {exc.strerror or exc}") from None
     if args.plot:
         from srs_sim.analysis.card_plot import plot_cards
         position, load = result.fitted_card
@@ -106,12 +160,20 @@ def cmd_fit(args) -> int:
                    f"{params.well.name}: fit to {os.path.basename(card.source)}")
     if args.json:
         out = result.as_dict()
-        out.update(card=card.source, out=args.out)
+        out.update(card=card.source, out=args.out, fitted_card=args.fitted_card)
         print(json.dumps(out))
     else:
         print(format_fit(result))
         print(f"wrote {args.out}")
     return 0
+
+
+def write_model_card(path: str, surface) -> None:
+    """The fitted well's physical card (before the load cell) as a card CSV, every value exact (17 digits)."""
+    with open(path, "w", encoding="utf-8") as stream:
+        stream.write("position_m,load_N\n")  # a card CSV as --card reads it; the stroke is in FITTED.yaml's header
+        for position, load in surface:
+            stream.write(f"{float(position)!r},{float(load)!r}\n")
 
 
 def cmd_synthetic_card(args) -> int:
@@ -160,6 +222,9 @@ def add_commands(sub) -> None:
     p.add_argument("--out", required=True, metavar="FITTED.yaml",
                    help="the params file with the fitted values (runs with srs-sim run --params)")
     p.add_argument("--plot", metavar="PNG", help="measured, a-priori and fitted cards on one picture")
+    p.add_argument("--fitted-card", metavar="CSV",
+                   help="write the fitted well's physical card (before the load cell's gain and offset): the stroke "
+                        "FITTED.yaml's header names, as a node started on it publishes it")
     p.add_argument("--max-evaluations", type=int, default=60,
                    help="residual evaluations of least_squares at most (default 60; each a steady model card)")
     p.add_argument("--json", action="store_true", help="print one JSON object (progress lines go to stderr)")
@@ -181,9 +246,12 @@ def add_commands(sub) -> None:
 
 
 def _card_arguments(p) -> None:
-    p.add_argument("--card", required=True, metavar="CARD.csv",
+    p.add_argument("--card", required=True, metavar="CARD.csv|BAG",
                    help="one measured surface card: CSV with the header position_<m|in|ft|cm>,load_<N|kN|lbf|klbf> "
-                        "and optionally t_s, one closed stroke in time order")
+                        "and optionally t_s, one closed stroke in time order; or a recorded bag (folder or .mcap) "
+                        "with --stroke N: that stroke's cards/surface")
+    p.add_argument("--stroke", type=int, default=None, metavar="N",
+                   help="with a bag as --card: the stroke number (of stroke/summary) whose card to use")
     p.add_argument("--spm", type=float, default=None,
                    help="the card's strokes per minute (default: from its t_s column); checked against drive.spm "
                         "within 2 %%")
