@@ -11,6 +11,13 @@ instead of 501: the same equations, a quicker test; ``srs-sim fit`` on the
 file's 4 m elements is the README's example). Tolerances are the issue's:
 damping and level within 5 % of the truth, gain within 0.005, offset within
 0.5 % of the range, the residual at the noise level.
+
+The same on the deviated demo (config/deviated_demo.yaml, its own 4 m
+elements) with the rod-tubing friction coefficient fitted too, one value for
+both tapers (the table's "one value for all"): truth damping 0.2, the level
+(a TVD) 50 m below the a-priori 630 m, mu 0.3 (guided rods) against the
+a-priori 0.2 (plain steel on steel), and the same load cell and noise; mu
+within 5 % as well.
 """
 
 import numpy as np
@@ -18,7 +25,8 @@ import pytest
 
 from srs_sim.analysis.card_compare import branch_loads, grid_points, position_grid
 from srs_sim.analysis.card_file import read_card, write_card
-from srs_sim.analysis.card_fit import CORRELATED, GAIN, OFFSET, SINGULAR, fit_card, format_fit, uncertainty
+from srs_sim.analysis.card_fit import (CORRELATED, GAIN, OFFSET, SINGULAR, fit_card, fit_unknowns, format_fit,
+                                       uncertainty)
 from srs_sim.analysis.fitted_params import set_values, write_fitted
 from srs_sim.analysis.synthetic_card import synthetic_card
 from srs_sim.model.parameters.table import load_parameters
@@ -29,18 +37,32 @@ TRUTH = {"rod_damping.damping_factor": 0.2, "well.dynamic_fluid_level": 1650.0}
 TRUE_GAIN, OFFSET_FRACTION, NOISE_FRACTION = 0.97, 0.02, 0.01
 
 
-@pytest.fixture(scope="module")
-def fitted(tmp_path_factory):
-    params = load_parameters(PARAMS, COARSE)
-    truth = synthetic_card(params, TRUTH, gain=TRUE_GAIN, offset_fraction=OFFSET_FRACTION,
-                           noise_fraction=NOISE_FRACTION, points=1500, seed=23)
-    path = str(tmp_path_factory.mktemp("fit") / "card.csv")
-    write_card(path, truth["position"], truth["load"], truth["time"])
+DEVIATED = "config/deviated_demo.yaml"
+MU = "rod_string.section_friction_coefficients"
+DEVIATED_TRUTH = {"rod_damping.damping_factor": 0.2, "well.dynamic_fluid_level": 680.0, MU: (0.3,)}
+
+
+def _fit(folder, params, truth, names=None):
+    card_truth = synthetic_card(params, truth, gain=TRUE_GAIN, offset_fraction=OFFSET_FRACTION,
+                                noise_fraction=NOISE_FRACTION, points=1500, seed=23)
+    path = str(folder / "card.csv")
+    write_card(path, card_truth["position"], card_truth["load"], card_truth["time"])
     card = read_card(path, drive_spm=params.drive.spm)
     lines = []
-    result = fit_card(params, card, progress=lines.append)
+    result = fit_card(params, card, progress=lines.append, **({"names": names} if names else {}))
     print(format_fit(result))
-    return params, truth, card, result, lines
+    return params, card_truth, card, result, lines
+
+
+@pytest.fixture(scope="module")
+def fitted(tmp_path_factory):
+    return _fit(tmp_path_factory.mktemp("fit"), load_parameters(PARAMS, COARSE), TRUTH)
+
+
+@pytest.fixture(scope="module")
+def fitted_deviated(tmp_path_factory):
+    return _fit(tmp_path_factory.mktemp("fit_deviated"), load_parameters(DEVIATED, {MU: [0.2]}), DEVIATED_TRUTH,
+                ("rod_damping.damping_factor", "well.dynamic_fluid_level", MU))
 
 
 def _unknown(result, name):
@@ -63,16 +85,39 @@ def test_the_fit_gives_back_the_truth(fitted):
                                GAIN: TRUE_GAIN, OFFSET: truth["offset"]}[u.name]) < 4.0 * u.sigma
 
 
-def test_the_residual_is_the_noise(fitted):
-    """The fitted residual is the noise's own on the grid (measured minus the true measured card), less what
-    four unknowns can take of it."""
-    _, truth, card, result, _ = fitted
+def test_the_deviated_demo_gives_back_its_friction_too(fitted_deviated):
+    _, truth, card, result, _ = fitted_deviated
+    assert [u.a_priori for u in result.unknowns[:3]] == [0.1, 630.0, 0.2]
+    assert _unknown(result, "rod_damping.damping_factor").fitted == pytest.approx(0.2, rel=0.05)
+    assert _unknown(result, "well.dynamic_fluid_level").fitted == pytest.approx(680.0, rel=0.05)
+    assert _unknown(result, f"{MU}[0]").fitted == pytest.approx(0.3, rel=0.05)
+    assert abs(_unknown(result, GAIN).fitted - TRUE_GAIN) < 0.005
+    assert abs(_unknown(result, OFFSET).fitted - truth["offset"]) < 0.005 * truth["load_range"]
+    assert 0.95 * _noise_rms(truth, card) < result.rms_fitted < 1.001 * _noise_rms(truth, card)
+    assert all(u.bound_hit == "" for u in result.unknowns)
+
+
+def test_the_level_of_a_deviated_well_is_bounded_by_the_pumps_tvd():
+    """The level is a TVD: the fit may move it down to the pump's TVD (784.5 m on the J profile), not its MD."""
+    params = load_parameters(DEVIATED)
+    level = next(u for u in fit_unknowns(params, ["well.dynamic_fluid_level"]) if u.name == "well.dynamic_fluid_level")
+    assert level.high == pytest.approx(784.5, abs=0.05) and params.well.pump_depth == 884.0
+
+
+def _noise_rms(truth, card) -> float:
+    """RMS of the noise alone on the fit's grid (measured minus the true measured card), of the measured range."""
     grid = position_grid(card.stroke, grid_points(len(card.load)))
     position = truth["position"] - truth["position"].min()
     noise = (branch_loads(position, truth["load"], grid)
              - branch_loads(position, TRUE_GAIN * truth["true_load"] + truth["offset"], grid)) / card.load_range
-    noise_rms = float(np.sqrt(np.mean(noise ** 2)))
-    assert 0.95 * noise_rms < result.rms_fitted < 1.001 * noise_rms
+    return float(np.sqrt(np.mean(noise ** 2)))
+
+
+def test_the_residual_is_the_noise(fitted):
+    """The fitted residual is the noise's own on the grid (measured minus the true measured card), less what
+    four unknowns can take of it."""
+    _, truth, card, result, _ = fitted
+    assert 0.95 * _noise_rms(truth, card) < result.rms_fitted < 1.001 * _noise_rms(truth, card)
     assert result.rms_a_priori > 3.0 * result.rms_fitted
 
 
