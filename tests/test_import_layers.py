@@ -36,7 +36,7 @@ ALLOWED = {
     "ros.unit": {BASE, "model", "control", "ros.common"},
     "ros.poc": {BASE, "model", "diagnostics", "control", "ros.common"},
     "ros.replay": {BASE, "bag", "ros.common"},
-    "bench": {BASE, "model", "field", "ros.common", "ros.well"},
+    "bench": {BASE, "model", "analysis", "field", "ros.common", "ros.well"},
     "cli": {BASE, "model", "diagnostics", "analysis", "control", "field", "bag", "ros.common", "ros.well", "ros.unit",
             "ros.poc", "ros.replay", "bench"},
 }

@@ -186,6 +186,11 @@ def cmd_bench(args) -> int:
         raise UsageError("--against and --vertical are two comparisons: allowed is one of them per run")
     if args.executor != "events" and args.fleet is None:
         raise UsageError(f"--executor {args.executor} chooses the executor of --fleet: use it with --fleet N")
+    if args.fit is not None:
+        if args.against is not None or args.vertical or args.fleet is not None or args.node or args.record:
+            raise UsageError("--fit measures one fit of the offline model: not with --against, --vertical, "
+                             "--fleet, --node or --record")
+        return _bench_fit(args)
     if args.against is not None:
         if args.fleet is not None:
             raise UsageError("--against compares the offline model of two revisions: not with --fleet")
@@ -220,6 +225,18 @@ def cmd_bench(args) -> int:
                   f"{result[f'us_per_step_absorber_{side}']:7.2f} us/step  dt {result[f'dt_absorber_{side}']:.6g} s  "
                   f"{result[f'sim_seconds_per_cpu_second_absorber_{side}']:6.2f} sim s per CPU s  "
                   f"({result['elements']} elements, one core)")
+    return 0
+
+
+def _bench_fit(args) -> int:
+    from srs_sim.analysis.card_file import CardError
+    from srs_sim.analysis.card_fit import FitError
+    from srs_sim.bench.fit_bench import bench_fit, format_fit_bench
+    try:
+        result = bench_fit(parameters_of(args), args.fit)
+    except (CardError, FitError) as exc:
+        raise UsageError(str(exc)) from None
+    print(json.dumps(result) if args.json else format_fit_bench(result))
     return 0
 
 
@@ -364,6 +381,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "in one run, taking turns on one core (--seconds: simulated seconds per window, default 5)")
     p.add_argument("--rounds", type=int, default=None,
                    help="with --against or --vertical: A B B A rounds per case (default 8)")
+    p.add_argument("--fit", metavar="CARD.csv",
+                   help="the cost of one srs-sim fit of the well (damping, level, load cell) to this card on one "
+                        "core: CPU and wall seconds, model cards and strokes (e.g. config/cards/synthetic_62_39.csv)")
     p.set_defaults(func=cmd_bench)
 
     p = sub.add_parser("sweep", help="parameter sweep to steady state, or the amplitude-frequency curve")
