@@ -1,6 +1,6 @@
 # Fitted by srs-sim fit to the card config/cards/synthetic_62_39.csv (1501 points, 4 SPM)
 # from config/well_62_39.yaml: fitted rod_damping.damping_factor, well.dynamic_fluid_level;
-# residual RMS 0.840 % of the card's load range (a priori 3.720 %).
+# residual RMS 0.840 % of the card's load range (a priori 3.720 %), of this file's card at stroke 4 of a run from its initial state (srs-sim run --params this file publishes it as that stroke).
 # The load cell (not a parameter of the well, not applied here): gain 0.97208 +- 0.0011, offset 517.4 +- 56 N.
 # Every other value is the input file's.
 # Well #62-39 of Xing & Dong (2014), Section 4 ("basic parameters").
