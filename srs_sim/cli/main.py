@@ -186,6 +186,11 @@ def cmd_bench(args) -> int:
         raise UsageError("--against and --vertical are two comparisons: allowed is one of them per run")
     if args.executor != "events" and args.fleet is None:
         raise UsageError(f"--executor {args.executor} chooses the executor of --fleet: use it with --fleet N")
+    if args.anchor is not None:
+        if args.against is not None or args.vertical or args.fleet is not None or args.node or args.fit:
+            raise UsageError("--anchor compares the offline single-well step with the C anchor: not with "
+                             "--against, --vertical, --fleet, --node or --fit")
+        return _bench_anchor(args)
     if args.fit is not None:
         if args.against is not None or args.vertical or args.fleet is not None or args.node or args.record:
             raise UsageError("--fit measures one fit of the offline model: not with --against, --vertical, "
@@ -200,7 +205,7 @@ def cmd_bench(args) -> int:
             raise UsageError("--vertical compares the offline model of two wells: not with --fleet")
         return _bench_vertical(args)
     if args.rounds is not None:
-        raise UsageError("--rounds counts the turns of --against or --vertical: use it with one of them")
+        raise UsageError("--rounds counts the turns of --against, --vertical or --anchor: use it with one of them")
     if args.fleet is not None:
         if args.node or args.record:
             raise UsageError("--fleet measures a field of wells: not with --node or --record")
@@ -225,6 +230,19 @@ def cmd_bench(args) -> int:
                   f"{result[f'us_per_step_absorber_{side}']:7.2f} us/step  dt {result[f'dt_absorber_{side}']:.6g} s  "
                   f"{result[f'sim_seconds_per_cpu_second_absorber_{side}']:6.2f} sim s per CPU s  "
                   f"({result['elements']} elements, one core)")
+    return 0
+
+
+def _bench_anchor(args) -> int:
+    from srs_sim.bench.anchor_bench import AnchorError, bench_anchor, format_anchor_bench
+    if args.rounds is not None and not args.rounds >= 1:
+        raise UsageError(f"--rounds {args.rounds}: allowed is a whole number >= 1")
+    try:
+        result = bench_anchor(parameters_of(args), args.anchor, seconds=args.seconds or 10.0,
+                              rounds=args.rounds or 3)
+    except AnchorError as exc:
+        raise UsageError(str(exc)) from None
+    print(json.dumps(result) if args.json else format_anchor_bench(result))
     return 0
 
 
@@ -380,7 +398,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="compare a deviated well's cost per model step with the same well without its survey, "
                         "in one run, taking turns on one core (--seconds: simulated seconds per window, default 5)")
     p.add_argument("--rounds", type=int, default=None,
-                   help="with --against or --vertical: A B B A rounds per case (default 8)")
+                   help="with --against or --vertical: A B B A rounds per case (default 8); with --anchor (default 3)")
+    p.add_argument("--anchor", metavar="PATH",
+                   help="the single-well step (absorber on) against the C anchor built from "
+                        "shared/bench/rod_anchor.c with -O2, taking turns on one core; prints both and the ratio "
+                        "(--seconds: simulated seconds per window, default 10; --rounds, default 3)")
     p.add_argument("--fit", metavar="CARD.csv",
                    help="the cost of one srs-sim fit of the well (damping, level, load cell) to this card on one "
                         "core: CPU and wall seconds, model cards and strokes (e.g. config/cards/synthetic_62_39.csv)")
