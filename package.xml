@@ -39,6 +39,7 @@
   <exec_depend>mcap-ros2-support</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
   <!-- rosbags (PyPI "rosbags", the tests' independent bag reader): no rosdep key; pip install rosbags. -->
 
   <export>

@@ -29,7 +29,7 @@ ROSDEP_KEYS = {"numpy": "python3-numpy", "scipy": "python3-scipy", "numba": "pyt
 # rosdep key -> PyPI name, for the keys whose pip package the Makefile installs.
 PYPI_NAMES = {"python3-numpy": "numpy", "python3-scipy": "scipy", "python3-numba": "numba", "python3-yaml": "pyyaml",
               "python3-matplotlib": "matplotlib", "mcap-ros2-support": "mcap-ros2-support",
-              "python3-pytest": "pytest"}
+              "python3-pytest": "pytest", "python3-hypothesis": "hypothesis"}
 EXECUTABLES = ("well_node", "unit_node", "poc_node")
 
 

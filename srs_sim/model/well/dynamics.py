@@ -123,15 +123,21 @@ class RodStringDynamics:
                                  self.k0 if self.absorber else None)
 
     def decay_rate(self) -> float:
-        """Largest linearised damping rate d(F/m)/dv of the rod-fluid drag plus the rod-tubing Coulomb drag  [1/s].
+        """Largest linearised damping rate d(F/m)/dv of the rod-fluid drag, the plunger's fluid friction and the
+        rod-tubing Coulomb drag  [1/s].
 
-        The two act on the same nodes, so the sum of their largest rates
-        bounds the rate of any node.
+        They act on the same nodes, so the sum of their largest rates bounds
+        the rate of any node.
         """
         mass = self.geometry.node_mass
         # The plunger's dry friction is not in it: its ramp's rate is at most sqrt(k_e/m) of the bottom
         # node on its element (pump_chamber), below the string's highest frequency (Rayleigh), so never the step's.
-        return self.friction.linearized_rate(mass) + self.tubing_friction.decay_rate(mass)
+        # Its fluid friction is: lambda_pl/m of the bottom node (Eq. 17, exact for a Newtonian liquid; for a power
+        # law the slope at the design's mean rod speed), on top of the rods' drag on that node. A viscous crude
+        # (K ~ 18 Pa*s on #62-39's 4 m elements: lambda_pl ~ 2.6e4 N*s/m on a 6 kg node) sets the step there;
+        # left out, RK4 diverged within 50 steps.
+        plunger = self.pump.viscous_friction(mean_rod_speed(self.params)) / mass[-1]
+        return self.friction.linearized_rate(mass) + plunger + self.tubing_friction.decay_rate(mass)
 
     def initial_state(self) -> np.ndarray:
         """Static equilibrium at the bottom of the stroke (or zero, the paper's Eq. 33)."""
