@@ -16,6 +16,7 @@ import tempfile
 from srs_sim import stop_signals
 from srs_sim.cli.arguments import (UsageError, add_params_arguments, overrides_of, parameters_of,
                                    params_path_of)
+from srs_sim.bag import BagError
 from srs_sim.cli.bag_commands import add_commands, attach_offline_recorder
 from srs_sim.cli import fit_commands
 from srs_sim.field.field_options import add_field_arguments
@@ -122,6 +123,7 @@ def cmd_simulate(args) -> int:
 
         sim.listeners.append(write_block)
     recorder = None
+    failure = ""  # why the recording failed, if it did
     try:
         if args.bag:
             recorder = attach_offline_recorder(sim, args.bag, params)
@@ -167,13 +169,25 @@ def cmd_simulate(args) -> int:
             writer.close()
             os.replace(out_tmp, args.out)
             out_tmp = None
+    except (BagError, OSError) as exc:  # a write failed (a full disk, a file-size limit): said once, below
+        if recorder is None:
+            raise
+        failure = f"{args.bag}: {exc}"
     finally:
         stop_signals.hold()  # a stop signal from here on must not leave the bag unfinished or the CSV behind
         if recorder is not None:
-            recorder.close()
+            try:
+                recorder.close()
+            except BagError as exc:  # names the bag and the write that failed
+                failure = str(exc)
         if out_tmp is not None:
             writer.close()
             os.unlink(out_tmp)
+    if failure:
+        # One line, as the node logs it; what the bag holds up to its last whole chunk stays on disk.
+        print(f"srs-sim: error: recording failed: {failure.replace('; run repair on it', '')}; the bag keeps what "
+              f"was written: run `srs-sim bag repair {args.bag}` to make it readable", file=sys.stderr, flush=True)
+        return 1
     return 0
 
 
