@@ -47,3 +47,16 @@ def test_a_warm_start_gives_the_cold_start_card(well):
     grid = position_grid(5.0)
     difference = branch_loads(warm.position, warm.load, grid) - branch_loads(cold.position, cold.load, grid)
     assert np.max(np.abs(difference)) < 3e-4 * np.ptp(cold.load)
+
+
+def test_a_floor_above_the_tolerance_is_steady_not_an_error():
+    """On 25 m elements #62-39's stroke-to-stroke difference settles at a floor of 1.0-2.1e-4 (the steps do not
+    divide the period), above the 1e-4 tolerance: the card is taken once four strokes agree no better than the
+    ones before, instead of running 30 strokes and failing; a real transient (falling) is not cut short."""
+    from srs_sim.analysis.steady_cards import at_its_floor
+    coarse = load_parameters("config/well_62_39.yaml", {"rod_string.element_length": 25.0,
+                                                        "well.dynamic_fluid_level": 1632.0})
+    card = SteadyCards(coarse, {}, tolerance=1e-4).card({})
+    assert 1e-4 <= card.difference < 1e-3 and card.strokes < 12
+    assert not at_its_floor([np.inf, 4e-2, 3e-3, 9e-4, 3e-4, 1.1e-4, 4e-5], 1e-4)  # still falling
+    assert at_its_floor([np.inf, 4e-2, 3e-3, 2e-4, 2e-4, 1e-4, 1e-4, 2e-4, 1e-4], 1e-4)

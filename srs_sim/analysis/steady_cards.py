@@ -6,8 +6,9 @@ state nearest to it (``Simulation.continue_from``: the same elements, pump
 and drive, its own parameters from then on) and settles in 2-3. A
 candidate is steady when its last stroke differs from the one before by
 less than ``tolerance`` (relative to the stroke and the load range, as
-``StrokeTracker`` compares) after at least ``min_strokes``; the card it
-gives is that last stroke. The distance left to the exact periodic state
+``StrokeTracker`` compares) after at least ``min_strokes``, or when the
+differences have stopped falling at a floor just above it (``at_its_floor``);
+the card it gives is that last stroke. The distance left to the exact periodic state
 is a fraction of that tolerance (the transient falls by more than 10x a
 stroke on the default well), well below a card's noise, so the card is a
 smooth function of the parameters to that accuracy whatever state it
@@ -27,6 +28,24 @@ from srs_sim.model.time.steady_state import Stroke
 from srs_sim.model.well.simulation import Simulation
 
 KEPT_STARTS = 6  # steady states kept to start from
+FLOOR_STROKES = 4  # strokes that must agree no better than the ones before for a floor above the tolerance
+FLOOR_FACTOR = 10.0  # a floor is taken as steady up to this many times the tolerance
+
+
+def at_its_floor(differences: list, tolerance: float) -> bool:
+    """Whether the stroke-to-stroke differences have stopped falling at a floor a little above ``tolerance``.
+
+    The floor is the model's steps not dividing the period (each stroke
+    samples its turns at other instants): on coarse elements it lies above
+    1e-4 (1.0-2.1e-4 on #62-39 with 25 m elements, repeating every three
+    strokes). The last ``FLOOR_STROKES`` strokes all below ``FLOOR_FACTOR``
+    times the tolerance, none better than half the best before them: the
+    transient (falling 10x a stroke) is gone, and running on gives nothing.
+    """
+    if len(differences) < FLOOR_STROKES + 2:
+        return False
+    last, before = differences[-FLOOR_STROKES:], differences[:-FLOOR_STROKES]
+    return max(last) < FLOOR_FACTOR * tolerance and min(last) >= 0.5 * min(before)
 
 
 class NotSteady(RuntimeError):
@@ -96,9 +115,12 @@ class SteadyCards:
         if start is not None:
             sim.continue_from(start)
         stroke: Stroke | None = None
+        differences = []
         for run in range(1, self.max_strokes + 1):
             stroke = sim.run(strokes=1)[-1]
-            if run >= self.min_strokes and stroke.difference < self.tolerance:
+            differences.append(stroke.difference)
+            if run >= self.min_strokes and (stroke.difference < self.tolerance
+                                            or at_its_floor(differences, self.tolerance)):
                 break
         else:
             raise NotSteady(f"{', '.join(f'{k} = {v}' for k, v in values.items())}: not steady after "
