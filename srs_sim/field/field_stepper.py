@@ -155,7 +155,9 @@ class BatchTurn:
                 synced = count
         except Exception:  # noqa: BLE001 - which well? each takes the rest alone, from the last sync
             taken = [synced + well.run(count - synced) for well in wells]
-            batch.gather()  # the members moved on alone
+            if all(well.failure is None for well in wells):
+                batch.gather()  # the members moved on alone, to one time
+            # else one stopped at its own time: this batch steps no more (the stepper regroups the others)
             return taken
         for well in wells:
             well.check_finite()

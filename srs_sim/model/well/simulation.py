@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from .dynamics import RodStringDynamics
+from ..time.between_steps import BetweenStepState, state_attributes
 from ..time.event_location import any_fired, step_through_events
 from .factories import make_drive, make_time_stepping
 from ..parameters.table import WellParameters, parameter_specs
@@ -30,6 +31,7 @@ from ..drive.polished_rod_motion import HarmonicUnit
 LOG_BLOCK = 512  # steps between flushes
 
 
+@state_attributes(but=("phase",))  # the phase is the dynamics' (Simulation.phase), the same array as the state's
 class Simulation:
     """A well (or a batch of wells of one configuration) stepping in time.
 
@@ -44,11 +46,14 @@ class Simulation:
         ``drive.start_at`` > 0 stands at rest until the first step at or after
         that time switches it on (:meth:`set_running` before then cancels it).
 
-    Between steps the state is ``t``, ``x``, ``observed`` (the dynamics'
-    ``Observation`` at (t, x): the event values the next step starts from),
-    ``latest`` (the last raw rows), the dynamics' ``phase``, the drive's own
-    and the counters; ``simulation_batch`` copies exactly these between a
-    batch and its wells.
+    Between steps the state is ``state``, a
+    :class:`~srs_sim.model.time.between_steps.BetweenStepState` (time, the
+    counters, a pending switch-on, ``x``, the pump's ``phase``, ``observed``
+    (the dynamics' ``Observation`` at (t, x): the event values the next step
+    starts from) and ``latest`` (the last raw rows)), and the drive's own.
+    ``t``, ``x`` and the others read and write its fields; the dynamics'
+    phase is the state's (:meth:`take_state` sets both). ``simulation_batch``
+    moves states between a batch and its wells only as these objects.
     """
 
     def __init__(self, params: WellParameters, wells: int = 1, drive: Drive | None = None):
@@ -77,19 +82,25 @@ class Simulation:
 
     def _start(self) -> None:
         """Time 0: the dynamics' initial state and phase, the drive as it is, no strokes, an empty log."""
-        self.t = 0.0
-        self.step_count = 0
-        self.start_at = self.params.drive.start_at if self._delayed_start else None  # a pending switch-on [s]
-        self.event_count = 0
-        self.x = self.dynamics.reset(self.params)
+        x = self.dynamics.reset(self.params)
         self.drive.begin_step(0.0, self.h)
         self.trackers = [StrokeTracker(self.params.drive.stroke_length,
                                        self.params.numerics.steady_state_tolerance) for _ in range(self.wells)]
         u = self.drive.motion(0.0)
-        self.observed = self.dynamics.observe(0.0, self.x, u)
+        observed = self.dynamics.observe(0.0, x, u)
         self._log = np.empty((LOG_BLOCK, self.wells, self.dynamics.row_width))
         self._log_len = 0
-        self.latest = self.dynamics.sample(0.0, self.x, u, self.observed, self.drive.logged_state())
+        self.state = BetweenStepState(
+            t=0.0, step_count=0, event_count=0,
+            start_at=self.params.drive.start_at if self._delayed_start else None,
+            x=x, phase=self.dynamics.phase, observed=observed,
+            latest=self.dynamics.sample(0.0, x, u, observed, self.drive.logged_state()))
+
+    def take_state(self, state: BetweenStepState) -> None:
+        """Go on from ``state`` (this Simulation's layout; its arrays become this Simulation's): its phase
+        becomes the dynamics'. The drive's own state is the drive's to take."""
+        self.state = state
+        self.dynamics.set_phase(state.phase)
 
     def continue_from(self, other: "Simulation") -> None:
         """Take up ``other``'s state between steps: time, rod and pump state, pump phase, the drive's angle and
@@ -108,12 +119,13 @@ class Simulation:
             raise ValueError("continue_from: another layout of the state (elements, pump or drive) or more than one well")
         other.flush()
         self.flush()
-        self.t, self.step_count, self.event_count, self.start_at = other.t, other.step_count, other.event_count, None
-        self.x = other.x.copy()
-        self.dynamics.set_phase(other.dynamics.phase.copy())
+        state = other.state.copy()
+        state.start_at = None
+        self.take_state(state)
         self.drive.continue_from(other.drive)
         self.drive.begin_step(self.t, self.h)
         u = self.drive.motion(self.t)
+        # Observed and sampled again: with this Simulation's parameters the same state has other outputs.
         self.observed = self.dynamics.observe(self.t, self.x, u)
         self.latest = self.dynamics.sample(self.t, self.x, u, self.observed, self.drive.logged_state())
         self.drive.end_step(self.t)
@@ -154,33 +166,37 @@ class Simulation:
         self._log_len += 1
         if self._log_len == LOG_BLOCK:
             self.flush()
-        self.latest = row
         return row
 
     def advance(self) -> np.ndarray:
         """One model step of every well without logging it (``step`` logs it); returns the raw rows.
 
         A batch of wells (``simulation_batch``) logs the rows itself and
-        hands them on with :meth:`append_rows`.
+        hands them on with :meth:`append_rows`. The state after it is
+        ``state``, ``latest`` the rows returned.
         """
-        dyn, drive, h, t0 = self.dynamics, self.drive, self.h, self.t
-        if self.start_at is not None and t0 >= self.start_at:
+        dyn, drive, h, state = self.dynamics, self.drive, self.h, self.state
+        t0 = state.t
+        if state.start_at is not None and np.any(t0 >= state.start_at):
+            # One well's switch-on; a batch's engine (one pending time per well) has switched its due wells
+            # on before this step (SimulationBatch.step), so none of its is due here.
             self.set_running(True)
         t1 = t0 + h
         drive.begin_step(t0, h)
         u = drive.motion
-        x0, g0 = self.x, self.observed.events
+        x0, g0 = state.x, state.observed.events
         x1 = self.integrator.step(dyn.rhs, u, t0, x0, h, dyn.stiff_part())
         u1 = u(t1)
         observed = dyn.observe(t1, x1, u1)
         if any_fired(g0, observed.events):
             x1, observed, events = self.locate_events(dyn, self.integrator, u, t0, h, x0, g0, x1, observed, u1)
-            self.event_count += events
+            state.event_count += events
+            state.phase = dyn.phase  # on_event set the dynamics' new phase
         dyn.constrain(t1, x1, u1)
-        self.t = t1
-        self.step_count += 1
-        self.x, self.observed = x1, observed
-        row = dyn.sample(t1, x1, u1, observed, drive.logged_state())
+        state.t = t1
+        state.step_count += 1
+        state.x, state.observed = x1, observed
+        state.latest = row = dyn.sample(t1, x1, u1, observed, drive.logged_state())
         drive.end_step(t1)
         drive.observe_load(t1, observed.polished_rod_load)
         return row
@@ -242,3 +258,4 @@ class Simulation:
                 last = v
         self.flush()
         return self.trackers[0].strokes
+

@@ -11,11 +11,14 @@ one ``Simulation(p, wells=K)``, the *engine*, each kernel looping over the
 wells inside.
 
 Each well keeps its own Simulation (its node reads it, resets it, changes
-its parameters between ticks): :meth:`SimulationBatch.gather` copies the
+its parameters between ticks): :meth:`SimulationBatch.gather` joins the
 members' states into the batch, :meth:`SimulationBatch.step` advances all,
-:meth:`SimulationBatch.sync` copies the states back and hands each member
+:meth:`SimulationBatch.sync` parts the states back and hands each member
 the rows it logged (``Simulation.append_rows``: the same blocks as its own
-steps would have flushed). Between a gather and a sync the members are
+steps would have flushed). A state moves only as the one declared
+``BetweenStepState`` (``between_steps.join``, ``part``: each field by its
+own rule), so the batch has no list of names that a new piece of state
+could be missing from. Between a gather and a sync the members are
 left as they were at the gather (or the last sync).
 
 Bit for bit: the engine steps with ``Simulation.advance``, the loop every
@@ -35,12 +38,12 @@ from __future__ import annotations
 import numpy as np
 
 from .dynamics import RodStringDynamics
+from ..time.between_steps import join, part
 from ..time.event_location import fired
 from ..parameters.table import WellParameters, parameter_specs
 from ..drive.polished_rod_motion import HarmonicUnit
 from ..pump.pump_chamber import ChamberPump
 from .simulation import Simulation
-from ..time.step_contract import Observation
 
 
 # Whether the step reads a parameter is a property of the parameter, declared once in the table
@@ -139,35 +142,31 @@ class SimulationBatch:
         return self.engine.x
 
     def gather(self) -> None:
-        """The members' present states become the batch's (call before stepping, whenever a member changed)."""
+        """The members' present states become the batch's (call before stepping, whenever a member changed).
+
+        The states move as ``BetweenStepState`` objects (``between_steps.join``), the drives' by the unit's
+        ``take_wells``; beside them the engine takes the parameters in force (a chamber pump's per-well row).
+        """
         members, engine = self.members, self.engine
         first = members[0]
-        engine.params, engine.t, engine.start_at, engine.drive_spm = first.params, first.t, None, first.drive_spm
-        self._start_at = np.array([np.inf if m.start_at is None else m.start_at for m in members])
+        engine.params, engine.drive_spm = first.params, first.drive_spm
         pump = engine.dynamics.pump
         if hasattr(pump, "well_constants"):  # each well its own level, inflow, pump faults (PER_WELL_CHAMBER)
             pump.well_constants = np.concatenate([m.dynamics.pump.well_constants for m in members])
-        engine.x = np.concatenate([m.x for m in members])
-        engine.dynamics.set_phase(np.concatenate([m.dynamics.phase for m in members]))
-        engine.observed = Observation(*(np.concatenate(values) for values in zip(*(m.observed for m in members))))
-        engine.latest = np.concatenate([m.latest for m in members])
+        engine.take_state(join([m.state for m in members]))
         engine.drive.take_wells([m.drive for m in members])
-        self._steps = np.array([m.step_count for m in members])
-        self._events = np.zeros(len(members), dtype=np.int64)
         self._logged = 0
 
     def step(self) -> None:
         """One model step of every member: the engine's ``advance`` (module docstring: how an event step
         stays bit for bit)."""
         engine = self.engine
-        drive, start_at = engine.drive, self._start_at
-        self._before = (start_at, drive.running)  # the units before this step's switch-ons
-        starting = engine.t >= start_at  # drive.start_at reached: Simulation.set_running(True), per well
+        state, drive = engine.state, engine.drive
+        starting = state.t >= state.start_at  # drive.start_at reached: Simulation.set_running(True), per well
         if starting.any():
             drive.running = drive.running | starting
-            self._start_at = np.where(starting, np.inf, start_at)
+            state.start_at = np.where(starting, np.inf, state.start_at)
         row = engine.advance()
-        self._steps += 1
         self._rows[self._logged] = row
         self._logged += 1
 
@@ -176,51 +175,39 @@ class SimulationBatch:
 
         Its state and observation replace the well's rows of x1 and observed
         (in place), its phase the well's; the other wells keep the step taken
-        without events, as alone. Returns (x1, observed, events).
+        without events, as alone. Returns (x1, observed, events of each well).
         """
         phase = dynamics.phase.copy()
-        count = 0
+        events = np.zeros(phase.shape[0], dtype=np.int64)
         for w in np.nonzero(fired(g0, observed.events).any(axis=1))[0]:
-            phase[w], events = self._alone(w, t0, x0, x1, observed)
-            count += events
+            phase[w], events[w] = self._alone(w, x1, observed)
         dynamics.set_phase(phase)
-        return x1, observed, count
+        return x1, observed, events
 
-    def _alone(self, w, t0, x0, x1, observed):
-        """Well w's step from t0 on the one-well stand-in, its result into x1 and observed; (phase, events)."""
+    def _alone(self, w, x1, observed):
+        """Well w's step on the one-well stand-in, its result into x1 and observed; (phase, events).
+
+        The engine's state is still the step's start (``advance`` takes the
+        new one after this), its unit switched on where ``step`` did.
+        """
         alone, engine, member = self.stand_in, self.engine, self.members[w]
-        start_at, running = self._before
-        alone.params, alone.t, alone.drive_spm = member.params, t0, member.drive_spm
-        alone.start_at = None if np.isinf(start_at[w]) else float(start_at[w])
-        alone.x = x0[w:w + 1].copy()
-        alone.dynamics.set_phase(engine.dynamics.phase[w:w + 1].copy())  # not yet moved on
-        alone.observed = Observation(*(value[w:w + 1].copy() for value in engine.observed))  # the step's start
+        alone.params, alone.drive_spm = member.params, member.drive_spm
         if hasattr(alone.dynamics.pump, "well_constants"):
             alone.dynamics.pump.well_constants = member.dynamics.pump.well_constants
-        engine.drive.give_well(w, alone.drive, running[w])
-        events = alone.event_count
+        alone.take_state(part(engine.state, w))
+        engine.drive.give_well(w, alone.drive)
         alone.advance()
-        self._events[w] += alone.event_count - events
         x1[w] = alone.x[0]
         for value, own in zip(observed, alone.observed):
             value[w] = own[0]
-        return alone.dynamics.phase[0], alone.event_count - events
+        return alone.dynamics.phase[0], alone.event_count - engine.state.event_count[w]
 
     def sync(self) -> None:
-        """Copy the batch's states to the members and hand each the rows logged since the last sync."""
+        """Give the members the batch's states (``between_steps.part``) and the rows logged since the last sync."""
         engine, rows = self.engine, self._rows[:self._logged]
-        drive, phase, observed = engine.drive, engine.dynamics.phase, engine.observed
         for w, m in enumerate(self.members):
-            m.t, m.step_count = engine.t, int(self._steps[w])
-            m.start_at = None if np.isinf(self._start_at[w]) else float(self._start_at[w])
-            m.event_count += int(self._events[w])
-            m.x = engine.x[w:w + 1].copy()
-            m.dynamics.set_phase(phase[w:w + 1].copy())
-            m.observed = Observation(*(value[w:w + 1].copy() for value in observed))
-            drive.give_well(w, m.drive)
+            m.take_state(part(engine.state, w))
+            engine.drive.give_well(w, m.drive)
             if len(rows):
                 m.append_rows(rows[:, w:w + 1])
-            else:
-                m.latest = engine.latest[w:w + 1].copy()
-        self._events[:] = 0
         self._logged = 0
