@@ -19,7 +19,7 @@ import pytest
 from rclpy.parameter import Parameter
 
 from srs_sim.field.field_file import field_from_document
-from srs_sim.ros.well.well_log import PUMP_OFF_FILLAGE, WellLog, stroke_line, where_to_look
+from srs_sim.ros.well.well_log import PUMP_OFF_FILLAGE, WellLog, fleet_where_to_look, stroke_line, where_to_look
 
 from harness import SHORT_WELL, Harness
 
@@ -190,6 +190,32 @@ def test_the_start_up_line_names_the_namespaced_summary_and_the_bag():
     line = where_to_look("/", None, False)
     assert "a line a stroke" not in line and "ros2 topic echo /stroke/summary" in line
     assert "ros2 service call /record std_srvs/srv/SetBool" in line
+
+
+def test_a_fleets_start_up_line_names_its_wells_its_status_one_echo_and_its_bags():
+    line = fleet_where_to_look("/north/fleet: field", "/north/well_01", "bags/north", {})
+    assert "ros2 topic echo /diagnostics (status '/north/fleet: field'" in line
+    assert "ros2 topic echo /north/well_01/stroke/summary" in line and "recording the field to bags/north" in line
+    line = fleet_where_to_look("/f/fleet: field", "/f/a", None, {"/f/a": "bags/a_1"})
+    assert "/f/a recording to bags/a_1" in line and "recording the field" not in line
+    line = fleet_where_to_look("/f/fleet: field", "/f/a", None, {})
+    assert "not recording (--bag FOLDER records the whole field)" in line
+
+
+def test_a_fleet_process_logs_where_to_look_once_at_start_up(tmp_path):
+    field = tmp_path / "FIELD.yaml"
+    field.write_text(f"field: {{name: north, overrides: {{real_time_factor: 0.0}}}}\n"
+                     f"wells:\n  - {{namespace: /north/w1, params: {CONFIG / 'pump_off_demo.yaml'}}}\n"
+                     f"  - {{namespace: /north/w2, params: {CONFIG / 'pump_off_demo.yaml'}}}\n", encoding="utf-8")
+    bag = tmp_path / "field_bag"
+    with Process(["fleet", "--config", str(field), "--bag", str(bag)]) as p:
+        lines = p.wait_for(lambda lines: any("the field's status" in line for line in lines))
+    start = [line for line in lines if "the field's status" in line]
+    assert len(start) == 1 and "[INFO]" in start[0] and "[north.fleet]" in start[0]  # the fleet node's logger
+    assert ": 2 wells: /north/w1 (" in start[0] and "), /north/w2 (" in start[0]  # their namespaces
+    assert "ros2 topic echo /diagnostics (status '/north/fleet: field'" in start[0]
+    assert "ros2 topic echo /north/w1/stroke/summary" in start[0]
+    assert f"recording the field to {bag}" in start[0]
 
 
 def test_the_node_warns_of_a_fault_set_at_run_time_and_log_strokes_switches_the_lines(monkeypatch):

@@ -50,6 +50,7 @@ from srs_sim.ros.common import messages, topics
 from srs_sim.ros.common.process import spin_host_until_signal
 from srs_sim.ros.common.wall_clock import WallClock
 from srs_sim.ros.well.field_recording import FieldRecording
+from srs_sim.ros.well.well_log import fleet_where_to_look
 from srs_sim.ros.well.well_node import DIAGNOSTICS_PERIOD, FAST_BUDGET, TICK_BUDGET, TICK_PERIOD, WellNode
 
 FLEET_NODE_NAME = "fleet"
@@ -151,10 +152,13 @@ class Fleet:
         return self.wells[[w.namespace for w in self.field.wells].index(namespace)]
 
     def describe(self) -> str:
-        """One log line: the field, its wells and their steps."""
+        """The start-up line: the field, its wells and their steps, and where to look (``well_log``)."""
         kinds = ", ".join(f"{w.get_namespace()} ({w.params.well.name}, {w.sim.dynamics.n} nodes, "
                           f"{w.sim.h * 1e3:.3g} ms)" for w in self.wells)
-        return f"field {self.field.name} from {self.field.source}: {len(self.wells)} wells: {kinds}"
+        field_bag = str(self.recording.path) if self.recording is not None else None
+        well_bags = {w.get_namespace(): str(w.recording.recorder.path) for w in self.wells if w.recording.recording}
+        return (f"field {self.field.name} from {self.field.source}: {len(self.wells)} wells: {kinds}; "
+                + fleet_where_to_look(self.status_name, self.wells[0].get_namespace(), field_bag, well_bags))
 
     # -- one tick for the whole field ----------------------------------------
     def _tick(self) -> None:

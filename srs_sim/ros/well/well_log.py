@@ -1,7 +1,10 @@
 """What the well node says in its log, so a running simulator can be told from a hung one.
 
 - At start-up, one INFO line saying where to look (:func:`where_to_look`):
-  ``ros2 topic echo`` of the stroke summary, the bag being recorded.
+  ``ros2 topic echo`` of the stroke summary, the bag being recorded. A
+  fleet's line (``Fleet.describe``) names its wells' namespaces, then
+  :func:`fleet_where_to_look`: its status on ``/diagnostics``, one well's
+  ``ros2 topic echo``, the bags.
 - Per completed stroke, one INFO line (:func:`stroke_line`) while
   ``log_strokes`` is true (a single node's default; ``srs-sim fleet`` sets it
   false for its wells): stroke number, PPRL, MPRL, fillage, SPM, steady or
@@ -105,3 +108,19 @@ def where_to_look(namespace: str, bag_path: str | None, log_strokes: bool) -> st
     bag = f"recording to {bag_path}" if bag_path else \
         f"not recording (ros2 service call {record} std_srvs/srv/SetBool '{{data: true}}' starts a bag)"
     return f"{lines}the whole stroke summary: ros2 topic echo {summary}; {bag}"
+
+
+def fleet_where_to_look(status_name: str, namespace: str, field_bag: str | None, well_bags: dict[str, str]) -> str:
+    """Where to look, for a fleet's start-up line (after its wells' namespaces): its status, one well's strokes
+    (the well in ``namespace``), the bags recorded.
+
+    ``status_name`` is the fleet's ``/diagnostics`` status (``/<field>/fleet: field``), ``field_bag`` the
+    field's bag (``--bag``) or None, ``well_bags`` namespace -> bag of the wells that record their own.
+    """
+    status = topics.resolved("/diagnostics", "/")
+    summary = topics.resolved("stroke/summary", namespace)
+    bags = ([f"recording the field to {field_bag}"] if field_bag else []) + \
+        [f"{well} recording to {bag}" for well, bag in well_bags.items()]
+    return (f"the field's status: ros2 topic echo {status} (status '{status_name}', each well's its own); "
+            f"one well's strokes: ros2 topic echo {summary}; "
+            + ("; ".join(bags) if bags else "not recording (--bag FOLDER records the whole field)"))
