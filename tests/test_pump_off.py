@@ -1,5 +1,7 @@
 """MODEL.md section 4: inflow, casing annulus, fillage and fluid pound from the chamber mechanism."""
 
+import copy
+
 import numpy as np
 import pytest
 
@@ -48,19 +50,24 @@ def test_inflow_above_displacement_keeps_the_pump_full():
     assert pump_state(sim, ANNULUS) > a0
 
 
-def pumped_off(**more):
-    """The demo well with 2 m of submergence, run until it has pumped off and settled."""
-    values = dict(well__dynamic_fluid_level=1998.0, pump__gas_liquid_ratio=0.0, **FAST)
-    values.update(more)
-    sim = Simulation(pump_off_demo(**values))
+@pytest.fixture(scope="module")
+def pumped_off_once():
+    """The demo well with 2 m of submergence, run until it has pumped off and settled (eight strokes, once)."""
+    sim = Simulation(pump_off_demo(well__dynamic_fluid_level=1998.0, pump__gas_liquid_ratio=0.0, **FAST))
     sim.run(strokes=8)
     return sim
 
 
-def test_pumped_off_fillage_is_inflow_over_displacement():
+@pytest.fixture
+def pumped_off(pumped_off_once):
+    """A copy of the pumped-off well for one test to run on: every state as the eight strokes left it."""
+    return copy.deepcopy(pumped_off_once)
+
+
+def test_pumped_off_fillage_is_inflow_over_displacement(pumped_off):
     # Pumped off, the pump takes each stroke exactly what flowed in during it:
     # fillage = Q_r(stroke) / (A_p * plunger stroke), within 2 %.
-    sim = pumped_off()
+    sim = pumped_off
     area = sim.dynamics.pump.plunger_area
     r0 = pump_state(sim, INFLOW)
     stroke = sim.run(strokes=1)[-1]
@@ -71,11 +78,11 @@ def test_pumped_off_fillage_is_inflow_over_displacement():
     assert stroke.fluid_level[-1] > 1999.0  # the level sits at the pump
 
 
-def test_fluid_pound_delays_the_traveling_valve_to_the_liquid_surface():
+def test_fluid_pound_delays_the_traveling_valve_to_the_liquid_surface(pumped_off):
     # After a partial fill the chamber holds liquid and casing gas at p_s; the TV
     # opens only when the plunger has compressed that gas to p_d (Eq. 27), i.e.
     # near the liquid surface: the card shows the delayed opening at the fillage.
-    sim = pumped_off()
+    sim = pumped_off
     pump, n, c = sim.dynamics.pump, sim.dynamics.n, sim.dynamics.pump.constants
     area = pump.plunger_area
     closed = valve_events(sim, INTAKE, CLOSED)[1]
@@ -90,9 +97,9 @@ def test_fluid_pound_delays_the_traveling_valve_to_the_liquid_surface():
     assert fillage < tv_from_bottom < fillage + 0.1
 
 
-def test_stopped_unit_lets_the_level_recover():
+def test_stopped_unit_lets_the_level_recover(pumped_off):
     # Unit stopped: no intake, the annulus gains exactly the reservoir inflow.
-    sim = pumped_off()
+    sim = pumped_off
     a0, r0 = pump_state(sim, ANNULUS), pump_state(sim, INFLOW)
     level0 = sim.latest_sample()[0, COLUMN["fluid_level"]]
     sim.drive.set_running(False)

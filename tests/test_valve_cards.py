@@ -47,10 +47,17 @@ def high_frequency_share(stroke):
 
 @pytest.mark.parametrize("case", list(WELLS))
 def test_cards_are_clean_and_periodic(case):
+    # Steady within 15 strokes, and the cards of steady strokes clean: the stroke the tracker first finds
+    # steady and the two after it (all within 1e-3 of their predecessors), no longer always strokes 13-15
+    # (issue #21: the strokes after the steady state are more of the same periodic card, at 30 s each).
     sim = Simulation(params(case))
-    strokes = sim.run(strokes=15)
     tracker = sim.trackers[0]
-    assert tracker.steady_at is not None and tracker.steady_at <= 15, [s.difference for s in strokes]
+    while tracker.steady_at is None and tracker.count < 15:
+        sim.run(strokes=1)
+    assert tracker.steady_at is not None and tracker.steady_at <= 15, [s.difference for s in tracker.strokes]
+    sim.run(strokes=2)
+    strokes = tracker.strokes
+    assert [s.number for s in strokes[-3:]] == [tracker.steady_at + k for k in range(3)]
     for stroke in strokes[-3:]:
         for valve in ("standing", "traveling"):
             assert 2 <= changes(stroke, valve) <= 4, (stroke.number, valve, changes(stroke, valve))
