@@ -26,6 +26,7 @@
   <exec_depend>python3-numba</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-pyarrow</exec_depend>
   <!-- mcap (PyPI "mcap", imported as mcap): the bag writer and readers. rosdep has no key for it
        (rosdistro rosdep/python.yaml has no python3-mcap); install it with pip install mcap. -->
   <!-- zstandard (PyPI "zstandard", imported as zstandard): zstd chunk compression of the bags.
