@@ -18,7 +18,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "srs_sim"
 ROS_EXACT = {"rclpy", "rcl_interfaces", "builtin_interfaces", "std_srvs", "ament_index_python"}
 ROS_SUFFIXES = ("_msgs", "_srvs", "_interfaces")
 ROS_PREFIXES = ("rosidl_", "rosbag2", "rcl")
-ROS_FREE = ("model", "diagnostics", "analysis", "control", "field")
+ROS_FREE = ("model", "diagnostics", "analysis", "control", "field", "dataset")
 
 # Layer -> the layers its modules may import (besides their own). docs/architecture.md, "Layers".
 BASE = "base"  # srs_sim/__init__.py (the version), default_params.py, stop_signals.py: import nothing of srs_sim
@@ -29,6 +29,7 @@ ALLOWED = {
     "analysis": {BASE, "model"},
     "control": {BASE, "model", "diagnostics"},
     "field": {BASE, "model"},
+    "dataset": {BASE, "model", "diagnostics"},
     "bag": {BASE},
     "ros": {BASE},  # srs_sim/ros/__init__.py: the folder's docstring
     "ros.common": {BASE, "model", "control", "bag"},
@@ -37,7 +38,7 @@ ALLOWED = {
     "ros.poc": {BASE, "model", "diagnostics", "control", "ros.common"},
     "ros.replay": {BASE, "bag", "ros.common"},
     "bench": {BASE, "model", "field", "ros.common", "ros.well"},
-    "cli": {BASE, "model", "diagnostics", "analysis", "control", "field", "bag", "ros.common", "ros.well", "ros.unit",
+    "cli": {BASE, "model", "diagnostics", "analysis", "control", "field", "dataset", "bag", "ros.common", "ros.well", "ros.unit",
             "ros.poc", "ros.replay", "bench"},
 }
 

@@ -17,7 +17,7 @@ from srs_sim import stop_signals
 from srs_sim.cli.arguments import (UsageError, add_params_arguments, overrides_of, parameters_of,
                                    params_path_of)
 from srs_sim.cli.bag_commands import add_commands, attach_offline_recorder
-from srs_sim.cli import fit_commands
+from srs_sim.cli import dataset_commands, fit_commands
 from srs_sim.field.field_options import add_field_arguments
 from srs_sim.model.parameters.table import ParameterError, load_parameters, parse_override
 from srs_sim.model.parameters.params_file import DEFAULT_NODE_NAME, WELL_NODE_NAME, fully_qualified_name, node_name_from_ros_args
@@ -395,6 +395,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_poc)
     add_commands(sub)  # replay, plot, info, bag repair / steady
     fit_commands.add_commands(sub)  # compare, fit, synthetic-card
+    dataset_commands.add_commands(sub)  # dataset, dataset-plot
     return parser
 
 
