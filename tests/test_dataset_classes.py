@@ -23,6 +23,7 @@ SPACE = os.path.join(os.path.dirname(__file__), "data", "card_space_small.yaml")
 SEED = 3
 GRAVITY = 9.81
 LEAK_DISCHARGE_COEFFICIENT = 0.6  # the sharp-edged orifice of the model's leak (pump_chamber.py)
+TAG_STIFFNESS = 2e7  # [N/m] the model's cage contact stiffness (pump_chamber.TAG_STIFFNESS_DEFAULT)
 
 pytestmark = pytest.mark.xdist_group("dataset_classes")
 
@@ -32,10 +33,10 @@ def space():
     return read_space(SPACE)
 
 
-def _steady(params):
+def _steady(params, exact_strokes=None):
     sim = Simulation(params)
-    stroke, strokes, steady = run_to_steady(sim, 3, 25)
-    assert steady
+    stroke, strokes, steady = run_to_steady(sim, 3, 25, exact_strokes)
+    assert steady or exact_strokes
     return sim, stroke, strokes
 
 
@@ -44,7 +45,8 @@ def sample_of(space, name):
     index = next(i for i in range(len(space.class_names)) if class_of(space, SEED, i) == name)
     sample = draw_sample(space, SEED, index)
     params = sample.parameters(space)
-    sim, stroke, strokes = _steady(params)
+    exact = space.classes[name].strokes
+    sim, stroke, strokes = _steady(params, exact)
     return params, sim, stroke, card_row(sample, params, sim, stroke, strokes, True, space.card_samples)
 
 
@@ -63,10 +65,6 @@ def while_closed(stroke, valve):
     closed = stroke.rows[1:, 0] == stroke.rows[1:, 0]  # all True, the shape of the steps
     closed &= getattr(stroke, valve + "_open")[1:] < 0.5
     return dt[closed], stroke.pump_pressure[1:][closed]
-
-
-# pump_tagging has no physics test yet: in this 600 m, 8 SPM well the plunger's overtravel does not reach below
-# its static bottom, so the cage is never touched and the card is a full pump's (README, "Card library": open).
 
 
 def test_every_condition_of_the_issue_has_a_class_in_the_small_space(space):
@@ -125,8 +123,8 @@ def test_gas_lock_produces_no_more_than_the_liquid_of_the_slug(space):
     assert row["fillage"] < 0.02 and row["gas_fraction"] == pytest.approx(r / (1.0 + r))
 
 
-def _twin(params, **values):
-    return _steady(params.with_values(values))[1]
+def _twin(params, exact_strokes=None, **values):
+    return _steady(params.with_values(values), exact_strokes)[1]
 
 
 def test_travelling_valve_leak_loses_the_orifice_flow_on_the_upstroke(space):
@@ -175,6 +173,20 @@ def test_worn_pump_slips_the_annular_poiseuille_flow(space):
     expected = slip(params.faults.worn_pump_clearance) - slip(params.pump.clearance)
     lost = new.discharged_liquid(area) - row["produced_liquid"]
     assert lost == pytest.approx(expected, rel=0.15)
+
+
+def test_pump_tagging_holds_the_plunger_at_the_cage_by_its_contact_force(space):
+    params, _, stroke, row = sample_of(space, "pump_tagging")
+    spaced = _twin(params, space.classes["pump_tagging"].strokes, **{"faults.pump_tagging": False})
+    # The spaced twin's plunger overtravels below its static bottom (position 0) by d; the tagging plunger,
+    # spaced at its lowest position, is stopped there by the cage, a stiff spring (Hooke: F = k_tag*penetration,
+    # k_tag the model's cage stiffness), which pushes the string's bottom up by that force.
+    overtravel = -float(np.min(spaced.plunger_position))
+    penetration = -float(np.min(stroke.plunger_position))
+    assert overtravel > 0.005 and 0.0 < penetration < 0.1 * overtravel
+    assert row["tag_contact_force"] == pytest.approx(TAG_STIFFNESS * penetration)
+    push = float(np.min(spaced.plunger_load)) - float(np.min(stroke.plunger_load))
+    assert push == pytest.approx(row["tag_contact_force"], rel=0.2)
 
 
 def test_parted_rod_carries_the_buoyant_string_above_the_break(space):

@@ -35,7 +35,7 @@ COLUMNS = (
     ("produced_liquid", pa.float64(), "m^3"), ("intake_liquid", pa.float64(), "m^3"),
     ("plunger_stroke", pa.float64(), "m"), ("friction_energy", pa.float64(), "J"),
     ("steady", pa.bool_(), ""), ("strokes", pa.int64(), ""), ("stroke_difference", pa.float64(), ""),
-    ("tubing_anchored", pa.bool_(), ""), ("pump_tagging", pa.bool_(), ""),
+    ("tubing_anchored", pa.bool_(), ""), ("pump_tagging", pa.bool_(), ""), ("tag_contact_force", pa.float64(), "N"),
     ("worn_pump_clearance", pa.float64(), "m"), ("traveling_valve_leak_area", pa.float64(), "m^2"),
     ("standing_valve_leak_area", pa.float64(), "m^2"), ("gas_slug_ratio", pa.float64(), ""),
     ("parted_rod_depth", pa.float64(), "m"),

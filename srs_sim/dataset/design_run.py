@@ -20,5 +20,5 @@ def run_design(space: Space, seed: int, indices) -> list:
     for index in indices:
         sample = draw_sample(space, seed, index)
         rows.append(run_sample(sample, sample.parameters(space), space.min_strokes, space.max_strokes,
-                               space.card_samples))
+                               space.card_samples, space.classes[sample.class_name].strokes))
     return rows

@@ -15,7 +15,7 @@ The run stops when a stroke differs from the one before by less than
   stroke: the pump's truth), the fillage read off the true and off the
   diagnosed pump card (``diagnostics.fillage``), the free-gas fraction at
   the intake, the stroke-mean pump intake pressure and fluid level, PPRL,
-  MPRL, the peak API net torque (a beam unit's; NaN for the harmonic drive),
+  MPRL, the cage's push on a tagging plunger, the peak API net torque (a beam unit's; NaN for the harmonic drive),
   the largest taper Goodman loading, the produced liquid and the Coulomb
   friction work of the stroke;
 - every parameter that made it (``parameters``, JSON of every table value).
@@ -34,6 +34,7 @@ from srs_sim.diagnostics.downhole_card import downhole_card, from_parameters
 from srs_sim.diagnostics.fillage import pump_fillage
 from srs_sim.model.drive.stroke_loading import build_stroke_loading
 from srs_sim.model.parameters.table import WellParameters, parameter_specs
+from srs_sim.model.pump.pump_chamber import TAG_STIFFNESS_DEFAULT
 from srs_sim.model.well.simulation import Simulation
 
 from .sample_draw import Sample
@@ -42,16 +43,17 @@ FAULT_KEYS = ("faults.worn_pump_clearance", "faults.traveling_valve_leak_area", 
               "faults.gas_slug_ratio", "faults.parted_rod_depth")
 
 
-def run_to_steady(sim: Simulation, min_strokes: int, max_strokes: int):
-    """(last stroke, strokes run, steady) of ``sim`` run stroke by stroke (module docstring)."""
+def run_to_steady(sim: Simulation, min_strokes: int, max_strokes: int, exact_strokes: int | None = None):
+    """(last stroke, strokes run, steady) of ``sim`` run stroke by stroke (module docstring); with
+    ``exact_strokes`` (a transient class) exactly that many, ``steady`` as the last stroke's difference says."""
     tolerance = sim.params.numerics.steady_state_tolerance
     stroke = None
-    for run in range(1, max_strokes + 1):
+    for run in range(1, (exact_strokes or max_strokes) + 1):
         stroke = sim.run(strokes=1)[-1]
         del sim.trackers[0].strokes[:-1]  # only the last is compared with the next
-        if run >= min_strokes and stroke.difference < tolerance:
+        if exact_strokes is None and run >= min_strokes and stroke.difference < tolerance:
             return stroke, run, True
-    return stroke, max_strokes, False
+    return stroke, run, bool(stroke.difference < tolerance)
 
 
 def _fillage(position, load) -> float:
@@ -108,6 +110,10 @@ def card_row(sample: Sample, params: WellParameters, sim: Simulation, stroke, st
         "friction_energy": stroke.friction_energy,
         "steady": steady, "strokes": strokes, "stroke_difference": float(stroke.difference),
         "tubing_anchored": params.tubing.anchored, "pump_tagging": params.faults.pump_tagging,
+        # The cage's largest push on a tagging plunger: its stiff contact (pump_chamber) times how far the
+        # plunger, spaced at its lowest position (plunger position 0), reaches below it; 0 = it never touched.
+        "tag_contact_force": (TAG_STIFFNESS_DEFAULT * max(0.0, -float(np.min(stroke.plunger_position)))
+                              if params.faults.pump_tagging else 0.0),
         "unit": sample.drawn.get("unit", params.drive.mode), "rod_design": sample.drawn.get("rod_design", ""),
         "survey": sample.drawn.get("survey", "vertical" if not params.survey.measured_depths else "given"),
         "pump_depth": params.well.pump_depth, "pump_tvd": sample.drawn.get("pump_tvd", params.well.pump_depth),
@@ -121,8 +127,8 @@ def card_row(sample: Sample, params: WellParameters, sim: Simulation, stroke, st
 
 
 def run_sample(sample: Sample, params: WellParameters, min_strokes: int, max_strokes: int,
-               card_samples: int) -> dict:
-    """Run ``sample`` alone from statics to its steady state and return its row."""
+               card_samples: int, exact_strokes: int | None = None) -> dict:
+    """Run ``sample`` alone from statics to its steady state (or ``exact_strokes``) and return its row."""
     sim = Simulation(params)
-    stroke, strokes, steady = run_to_steady(sim, min_strokes, max_strokes)
+    stroke, strokes, steady = run_to_steady(sim, min_strokes, max_strokes, exact_strokes)
     return card_row(sample, params, sim, stroke, strokes, steady, card_samples)

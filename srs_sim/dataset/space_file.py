@@ -9,8 +9,9 @@ A space has these top-level keys (any other is refused):
 ``fixed``        ``{dotted parameter: {value: v, reason: ...}}``: the same for every sample
 ``design``       draws shared by the samples of one design (pump depth, rods, pump, unit, survey, fluid)
 ``condition``    draws of every sample of its own (submergence, gas)
-``classes``      ``{class name: {draws of that class}}``; a class name is one condition of
-                 ``card_classes.CONDITIONS`` or several joined by ``+`` (a combination)
+``classes``      ``{class name: {reason: ..., draws of that class}}``; a class name is one condition of
+                 ``card_classes.CONDITIONS`` or several joined by ``+`` (a combination); ``strokes: N``
+                 makes it a transient class, its samples run exactly N strokes instead of to steady state
 
 A draw is a mapping with exactly one of ``range: [low, high]`` (optionally
 ``scale: log``), ``choices: [...]`` or ``{name: option}`` (optionally
@@ -86,6 +87,7 @@ class CardClass:
     conditions: tuple
     draws: dict
     reason: str
+    strokes: int | None = None  # a transient class: run exactly this many strokes (else to steady state)
 
 
 @dataclass(frozen=True)
@@ -313,6 +315,9 @@ def parse_space(doc: Any, path: str = "SPACE.yaml") -> Space:
             raise SpaceError(f"classes.{name}: {exc}") from None
         spec = dict(spec or {})
         reason = spec.pop("reason", spec.pop("source", ""))
+        strokes = spec.pop("strokes", None)
+        if strokes is not None:
+            strokes = _whole(f"classes.{name}.strokes", strokes, 1)
         if not isinstance(reason, str) or not reason.strip():
             raise SpaceError(f"classes.{name}: a reason: string is required (what causes it)")
         draws = _draws(f"classes.{name}", spec)
@@ -320,7 +325,7 @@ def parse_space(doc: Any, path: str = "SPACE.yaml") -> Space:
         if missing:
             raise SpaceError(f"classes.{name}: missing {', '.join(missing)}: allowed is a class that draws the "
                              "size of each of its conditions")
-        classes[str(name)] = CardClass(str(name), conditions, draws, reason.strip())
+        classes[str(name)] = CardClass(str(name), conditions, draws, reason.strip(), strokes)
     return Space(path=path, base=base, min_strokes=low, max_strokes=high,
                  card_samples=_whole(f"{path}: card_samples", doc.get("card_samples", 200), 16),
                  samples_per_design=_whole(f"{path}: samples_per_design", doc.get("samples_per_design", 1), 1),

@@ -44,7 +44,11 @@ classes:
   worn_pump:
     reason: worn
     faults.worn_pump_clearance: {range: [3.0e-4, 4.0e-4], reason: "clearly worn"}
-  pump_tagging: {reason: spaced at bottom}
+  pump_tagging:
+    reason: spaced at bottom; a fast stroke, whose overtravel reaches below the static bottom
+    strokes: 6                    # a transient class: the impact at the cage need not settle to one periodic card
+    drive.spm: {range: [11.5, 12.5], reason: "the rods' overtravel grows with the stroke rate"}
+    drive.stroke_length: {range: [2.9, 3.1], reason: "and with the stroke"}
   parted_rod:
     reason: a break
     parted_rod_fraction: {range: [0.3, 0.7], reason: "mid string"}
