@@ -4,6 +4,7 @@ the stratified classes of ``--count 500 --seed 1`` and the refusals of a bad SPA
 
 import json
 import os
+from collections import Counter
 import random
 import signal
 import subprocess
@@ -149,3 +150,23 @@ def test_dataset_help_names_the_options(capsys):
     out = capsys.readouterr().out
     for option in ("--count", "--seed", "--out", "--space", "--workers"):
         assert option in out
+
+
+def test_twins_stepped_as_one_batch_give_the_rows_they_give_alone():
+    from srs_sim.dataset.design_run import run_design
+    from srs_sim.dataset.space_file import parse_space
+    from srs_sim.model.parameters.params_file import read_yaml
+    from srs_sim.model.well.simulation import Simulation
+    from srs_sim.model.well.simulation_batch import batch_key
+    with open(SMALL, encoding="utf-8") as stream:
+        doc = read_yaml(stream)
+    doc["samples_per_design"] = 4
+    space = parse_space(doc, SMALL)
+    indices = range(4)
+    keys = [batch_key(Simulation(draw_sample(space, SEED, i).parameters(space))) for i in indices]
+    assert max(Counter(k[0] for k in keys if k is not None).values()) >= 2  # some of them do batch
+    batched, alone = run_design(space, SEED, indices), run_design(space, SEED, indices, batch=False)
+
+    def text(rows):
+        return json.dumps([{k: v.tolist() if hasattr(v, "tolist") else v for k, v in r.items()} for r in rows])
+    assert text(batched) == text(alone)
