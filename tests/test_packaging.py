@@ -25,11 +25,12 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGE_XML = ROOT / "package.xml"
 # Python modules by their rosdep key (ros/rosdistro rosdep/python.yaml); a ROS package's module is its name.
 ROSDEP_KEYS = {"numpy": "python3-numpy", "scipy": "python3-scipy", "numba": "python3-numba", "yaml": "python3-yaml",
-               "matplotlib": "python3-matplotlib", "mcap_ros2": "mcap-ros2-support", "pytest": "python3-pytest"}
+               "matplotlib": "python3-matplotlib", "mcap_ros2": "mcap-ros2-support", "pytest": "python3-pytest",
+               "pyarrow": "python3-pyarrow"}
 # rosdep key -> PyPI name, for the keys whose pip package the Makefile installs.
 PYPI_NAMES = {"python3-numpy": "numpy", "python3-scipy": "scipy", "python3-numba": "numba", "python3-yaml": "pyyaml",
               "python3-matplotlib": "matplotlib", "mcap-ros2-support": "mcap-ros2-support",
-              "python3-pytest": "pytest"}
+              "python3-pytest": "pytest", "python3-pyarrow": "pyarrow"}
 EXECUTABLES = ("well_node", "unit_node", "poc_node")
 
 
