@@ -170,3 +170,23 @@ def test_twins_stepped_as_one_batch_give_the_rows_they_give_alone():
     def text(rows):
         return json.dumps([{k: v.tolist() if hasattr(v, "tolist") else v for k, v in r.items()} for r in rows])
     assert text(batched) == text(alone)
+
+
+def test_mcap_writes_each_samples_run_whose_last_stroke_is_the_rows_card(tmp_path, capsys):
+    from srs_sim.bag.reader import read_messages
+    out = str(tmp_path / "library")
+    assert main(["dataset", "--count", "2", "--seed", str(SEED), "--out", out, "--space", SMALL, "--quiet",
+                 "--mcap"]) == 0
+    assert "2 bags written" in capsys.readouterr().out
+    for row in read_library(out).to_pylist():
+        bag = os.path.join(out, "bags", f"sample_{row['index']:07d}")
+        samples = [(m.log_time_ns * 1e-9, m.decoded.effort[0])
+                   for m in read_messages(bag, ["/polished_rod/state"], decode="mcap_ros2")]
+        t_end = samples[-1][0]
+        last = [load for t, load in samples if t >= t_end - row["period"]]
+        # The bag's samples (100 Hz) of the last stroke against the row's peak and minimum load (every step).
+        assert max(last) == pytest.approx(row["pprl"], rel=0.01)
+        assert min(last) == pytest.approx(row["mprl"], rel=0.01)
+    assert main(["dataset", "--count", "2", "--seed", str(SEED), "--out", out, "--space", SMALL, "--quiet",
+                 "--mcap"]) == 0
+    assert "0 bags written" in capsys.readouterr().out  # a second run finds them all there

@@ -5,6 +5,11 @@
 writes one Parquet row a card into ``--out`` (``srs_sim.dataset``); started
 again with the same arguments it continues where it stopped. It prints a
 progress bar on stderr and, at the end, the cards per core-second.
+With ``--mcap`` it then writes each sample's run as the bag ``srs-sim simulate --bag``
+writes (``DIR/bags/sample_<index>``): the sample run again alone from its
+``parameters`` for its ``strokes`` (the same run, so its last stroke is the
+row's card), a bag folder written under a temporary name and renamed, so a
+stopped run leaves whole bags only and the next one writes the rest.
 ``dataset-plot`` draws example surface and pump cards of every class.
 """
 
@@ -33,6 +38,45 @@ def _progress_bar(state) -> None:
           f"{rate_text}", end="", file=sys.stderr, flush=True)
 
 
+def sample_bag_name(index: int) -> str:
+    return f"sample_{index:07d}"
+
+
+def write_sample_bags(folder: str, progress=None) -> int:
+    """Write the bag of every row of the library in ``folder`` that has none yet; the number written."""
+    import json
+    import shutil
+    from srs_sim.cli.bag_commands import attach_offline_recorder
+    from srs_sim.dataset.card_table import read_library
+    from srs_sim.model.parameters.table import WellParameters
+    from srs_sim.model.well.simulation import Simulation
+    bags = os.path.join(folder, "bags")
+    os.makedirs(bags, exist_ok=True)
+    for name in os.listdir(bags):
+        if name.startswith(".tmp-"):  # a bag a stopped run left unfinished
+            shutil.rmtree(os.path.join(bags, name))
+    rows = read_library(folder).select(["index", "parameters", "strokes"]).to_pylist()
+    written = 0
+    for row in rows:
+        final = os.path.join(bags, sample_bag_name(row["index"]))
+        if os.path.exists(final):
+            continue
+        params = WellParameters().with_values(json.loads(row["parameters"]))
+        sim = Simulation(params)
+        temporary = os.path.join(bags, ".tmp-" + sample_bag_name(row["index"]))
+        recorder = attach_offline_recorder(sim, temporary, params)
+        try:
+            sim.run(strokes=row["strokes"])
+            sim.flush()
+        finally:
+            recorder.close()
+        os.replace(temporary, final)
+        written += 1
+        if progress is not None:
+            progress(written, len(rows))
+    return written
+
+
 def cmd_dataset(args) -> int:
     from srs_sim.dataset.card_table import LibraryMismatch
     from srs_sim.dataset.library_run import run_library
@@ -54,6 +98,14 @@ def cmd_dataset(args) -> int:
         raise UsageError(str(exc)) from None
     if not args.quiet:
         print(file=sys.stderr)
+    if args.mcap:
+        def bag_progress(done: int, total: int) -> None:
+            if not args.quiet:
+                print(f"\rsrs-sim dataset: bags {done} new ({total} cards)", end="", file=sys.stderr, flush=True)
+        bags = write_sample_bags(args.out, bag_progress)
+        if not args.quiet and bags:
+            print(file=sys.stderr)
+        print(f"srs-sim dataset: {bags} bags written to {os.path.join(args.out, 'bags')}")
     run = state.written - state.resumed
     print(f"srs-sim dataset: {state.written} cards in {args.out} ({state.resumed} there before, {run} run now: "
           f"{state.cpu_seconds:.1f} core-seconds, {state.cards_per_core_second:.3g} cards per core-second, "
@@ -87,6 +139,8 @@ def add_commands(sub) -> None:
                    help="folder of the Parquet parts; an existing one of the same arguments is continued")
     p.add_argument("--space", metavar="SPACE.yaml", help="the ranges to draw from (default config/card_space.yaml)")
     p.add_argument("--workers", type=int, default=1, metavar="K", help="processes running designs (default 1)")
+    p.add_argument("--mcap", action="store_true",
+                   help="also write each sample's run as a bag (DIR/bags/sample_<index>, as simulate --bag)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_dataset)
 
