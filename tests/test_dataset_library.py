@@ -190,3 +190,14 @@ def test_mcap_writes_each_samples_run_whose_last_stroke_is_the_rows_card(tmp_pat
     assert main(["dataset", "--count", "2", "--seed", str(SEED), "--out", out, "--space", SMALL, "--quiet",
                  "--mcap"]) == 0
     assert "0 bags written" in capsys.readouterr().out  # a second run finds them all there
+
+
+def test_dataset_plot_draws_every_class_of_the_library(reference, tmp_path, capsys):
+    out = tmp_path / "grid.png"
+    assert main(["dataset-plot", reference, "--out", str(out), "--per-class", "2"]) == 0
+    with open(out, "rb") as stream:
+        assert stream.read(8) == b"\x89PNG\r\n\x1a\n"
+    printed = capsys.readouterr().out
+    for name in set(read_library(reference).column("class").to_pylist()):
+        assert f"{name} (" in printed
+    assert main(["dataset-plot", str(tmp_path / "none"), "--out", str(tmp_path / "x.png")]) == 2
