@@ -2,7 +2,8 @@
 
 ROS-free. ``space_file`` reads and checks SPACE.yaml, ``sample_draw`` draws a
 sample's parameters from (seed, index), ``sample_run`` runs it to its
-periodic steady state and takes its cards and labels, ``card_table`` writes
+periodic steady state and takes its cards and labels, ``design_run`` runs a
+design's samples (twins as one batch), ``card_table`` writes
 and reads the Parquet parts, ``library_run`` runs a whole library (workers,
 progress, resume) and ``card_grid`` draws example cards per class.
 """
