@@ -66,7 +66,7 @@ def test_sweep_without_a_key_is_a_usage_error():
     (["--seconds", "0"], "--seconds 0.0: allowed is a number of seconds > 0"),
     (["--record"], "--record measures the node recording: use it with --node"),
     (["--against", "no-such-revision"], "--against no-such-revision: not a commit of the repository"),
-    (["--rounds", "2"], "--rounds counts the turns of --against or --vertical: use it with one of them"),
+    (["--rounds", "2"], "--rounds counts the turns of --against, --vertical or --anchor: use it with one of them"),
     (["--against", "HEAD", "--node"], "--against compares the offline model of two revisions: not with --node"),
     (["--against", "HEAD", "--rounds", "0"], "--rounds 0: allowed is a whole number >= 1"),
 ])
