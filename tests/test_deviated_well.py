@@ -178,7 +178,13 @@ def test_the_step_takes_the_drags_damping_rate_at_its_load_bound():
     assert friction.tension_bound == pytest.approx(LOAD_BOUND_FACTOR * static, rel=1e-12)
     rate = float(np.max(friction.node_capacity_bound / (mass * 0.05)))
     assert 0.1 * omega < rate < omega
-    drag_rate = dyn.friction.linearized_rate(mass)
+    # The rods' fluid drag plus the plunger's Newtonian fluid friction on the bottom node, lambda_pl/m with
+    # lambda_pl = L_p * 2*pi*K / ln(r_b/r_p) (Eq. 17), as the step limit counts it (test_fuzz_input.py).
+    pump = smooth.params.pump
+    r_p = pump.plunger_diameter / 2.0
+    plunger = (pump.plunger_length * 2.0 * math.pi * smooth.params.fluid.consistency
+               / math.log((r_p + pump.clearance) / r_p)) / mass[-1]
+    drag_rate = dyn.friction.linearized_rate(mass) + plunger
     assert dyn.decay_rate() == pytest.approx(drag_rate + rate, rel=1e-12)
     assert smooth.stability_limit == pytest.approx(RK4.imaginary_limit / omega, rel=1e-12)
 
