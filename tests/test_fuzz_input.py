@@ -13,6 +13,7 @@ exception, a traceback) fails the test.
 import contextlib
 import io
 import math
+import re
 
 import numpy as np
 import yaml
@@ -110,13 +111,14 @@ def test_a_params_file_of_any_values_loads_or_is_refused(tmp_path_factory, value
 
 @FUZZ
 @given(st.text(max_size=200))
-def test_a_params_file_of_any_text_loads_or_is_refused_with_its_path(tmp_path_factory, text):
+def test_a_params_file_of_any_text_loads_or_is_refused_naming_the_file(tmp_path_factory, text):
     path = tmp_path_factory.mktemp("fuzz") / "params.yaml"
     path.write_text(text)
     try:
         load_parameters(str(path))
     except ParameterError as exc:
-        assert str(path) in str(exc) or "ros__parameters" in str(exc) or "." in str(exc), str(exc)
+        # A file that is not a params file names the file; a value the table refuses names its key.
+        assert str(path) in str(exc) or re.match(r"[a-z_]+\.[a-z_]+ = ", str(exc)), str(exc)
 
 
 @FUZZ
@@ -129,7 +131,7 @@ def test_a_field_document_is_read_or_refused(doc):
     try:
         field_from_document(doc, "FIELD.yaml", str(CONFIG.parent))
     except ParameterError as exc:
-        assert "FIELD.yaml" in str(exc) or "field" in str(exc).lower(), str(exc)
+        assert str(exc).startswith("FIELD.yaml: ") and "\n" not in str(exc), str(exc)  # the file, one line
 
 
 @settings(derandomize=True, database=None, deadline=None, max_examples=40,

@@ -247,10 +247,15 @@ def cmd_bench(args) -> int:
     return 0
 
 
-def _bench_anchor(args) -> int:
-    from srs_sim.bench.anchor_bench import AnchorError, bench_anchor, format_anchor_bench
+def _check_rounds(args) -> None:
+    """``--rounds`` of the comparisons that take turns: a whole number >= 1."""
     if args.rounds is not None and not args.rounds >= 1:
         raise UsageError(f"--rounds {args.rounds}: allowed is a whole number >= 1")
+
+
+def _bench_anchor(args) -> int:
+    from srs_sim.bench.anchor_bench import AnchorError, bench_anchor, format_anchor_bench
+    _check_rounds(args)
     try:
         result = bench_anchor(parameters_of(args), args.anchor, seconds=args.seconds or 10.0,
                               rounds=args.rounds or 3)
@@ -275,8 +280,7 @@ def _bench_fit(args) -> int:
 def _bench_against(args) -> int:
     if args.node:
         raise UsageError("--against compares the offline model of two revisions: not with --node")
-    if args.rounds is not None and not args.rounds >= 1:
-        raise UsageError(f"--rounds {args.rounds}: allowed is a whole number >= 1")
+    _check_rounds(args)
     from srs_sim.bench.model_bench import compare_revisions, format_comparison
     parameters_of(args)  # this tree refuses bad parameters before anything starts
     try:
@@ -291,8 +295,7 @@ def _bench_against(args) -> int:
 def _bench_vertical(args) -> int:
     if args.node:
         raise UsageError("--vertical compares the offline model of two wells: not with --node")
-    if args.rounds is not None and not args.rounds >= 1:
-        raise UsageError(f"--rounds {args.rounds}: allowed is a whole number >= 1")
+    _check_rounds(args)
     from srs_sim.bench.model_bench import compare_with_vertical, format_vertical_comparison
     parameters_of(args)
     try:
